@@ -14,8 +14,15 @@ endif()
 option(MANTA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MANTA_BUILD_TESTS "Build the tests" ON)
 option(MANTA_BUILD_BENCH "Build the benchmarks" ON)
+# The panel method's dense LU factorisation runs about twice as fast with the host's vector
+# instructions (AVX2/FMA); the build and the runs happen on the same machine.
+option(MANTA_NATIVE "Compile for the host CPU (-march=native)" ON)
 
 add_compile_options(-Wall -Wextra)
+if(MANTA_NATIVE)
+  # GCC 12 reports false -Wmaybe-uninitialized warnings inside Eigen's AVX/AVX-512 kernels.
+  add_compile_options(-march=native -Wno-maybe-uninitialized)
+endif()
 if(MANTA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -25,6 +32,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(OpenMP REQUIRED)  # parallel influence-matrix assembly and Eigen's blocked LU
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 

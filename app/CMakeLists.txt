@@ -1,2 +1,2 @@
 add_executable(manta main.cpp case_file.cpp)
-target_link_libraries(manta PRIVATE manta_maneuvers manta_cfd CLI11::CLI11 PkgConfig::TOMLPP fmt::fmt)
+target_link_libraries(manta PRIVATE manta_maneuvers manta_cfd CLI11::CLI11 PkgConfig::TOMLPP fmt::fmt nlohmann_json::nlohmann_json)

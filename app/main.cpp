@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "case_file.hpp"
 #include "manta/cfd/vehicle_file.hpp"
@@ -252,10 +254,14 @@ int main(int argc, char** argv) {
 
   std::string capFile, capOut;
   int capPanels = 0;
+  std::string capDeflection = "linearised";
   auto* cap = app.add_subcommand("captive", "virtual captive tests (seed matrix) with the embedded panel solver");
   cap->add_option("VEHICLE", capFile, "vehicle TOML file")->required()->check(CLI::ExistingFile);
   cap->add_option("--panels", capPanels, "target panel count (default: the file's [mesh])");
-  cap->add_option("--out", capOut, "folder for captive.csv (rows written as they finish)");
+  cap->add_option("--out", capOut, "folder for captive.csv (rows written as they finish) and added_mass.json");
+  cap->add_option("--deflection", capDeflection,
+                  "control deflections: linearised (turned normals, one matrix) or geometry (re-meshed)")
+      ->check(CLI::IsMember({"linearised", "geometry"}));
 
   CLI11_PARSE(app, argc, argv);
 
@@ -291,7 +297,10 @@ int main(int argc, char** argv) {
     if (*cap) {
       namespace cfd = manta::cfd;
       const cfd::VehicleFile vf = cfd::readVehicleFile(capFile);
-      const cfd::MeshOptions opt = capPanels > 0 ? cfd::MeshOptions::forPanelCount(vf.vehicle, capPanels) : vf.mesh;
+      cfd::PanelCaptiveOptions opt;
+      opt.mesh = capPanels > 0 ? cfd::MeshOptions::forPanelCount(vf.vehicle, capPanels) : vf.mesh;
+      opt.deflection = capDeflection == "geometry" ? cfd::DeflectionModel::Geometry : cfd::DeflectionModel::Linearised;
+      const auto t0 = std::chrono::steady_clock::now();
       auto solver = cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
       const auto matrix = cfd::seedMatrix();
       std::cout << fmt::format("{}: {} captive tests, L = {} m, origin {} m aft of the nose\n", vf.vehicle.name,
@@ -301,6 +310,31 @@ int main(int argc, char** argv) {
       std::cout << cfd::captiveCsvHeader();
       for (const auto& r : results) std::cout << cfd::captiveCsvRow(r);
       if (!results.empty() && !results.front().notes.empty()) std::cout << "note: " << results.front().notes << "\n";
+      if (const auto M = solver->addedMass()) {
+        const auto P = cfd::addedMassPrime(*M, vf.reference.rho, vf.reference.length);
+        const char* dof[6] = {"u", "v", "w", "p", "q", "r"};
+        nlohmann::json j;
+        j["rho_kg_m3"] = vf.reference.rho;
+        j["length_m"] = vf.reference.length;
+        j["origin_aft_of_nose_m"] = vf.reference.originAftOfNose;
+        j["panels"] = results.empty() ? 0 : results.front().panels;
+        j["note"] =
+            "m_ij about the origin in body axes; prime = m_ij / (rho/2 L^(3+[i>=3]+[j>=3])); "
+            "force coefficient X_i' of acceleration j' is -prime(i, j)";
+        for (int i = 0; i < 6; ++i)
+          for (int k = 0; k < 6; ++k) {
+            j["SI"][dof[i]][dof[k]] = (*M)(i, k);
+            j["prime"][dof[i]][dof[k]] = P(i, k);
+          }
+        std::cout << fmt::format(
+            "added mass (prime, L = {} m): Xudot' = {:.6f}, Yvdot' = {:.6f}, Zwdot' = {:.6f}, Kpdot' = {:.3e}, "
+            "Mqdot' = {:.6f}, Nrdot' = {:.6f}, Yrdot' = {:.6f}, Nvdot' = {:.6f}, Zqdot' = {:.6f}, Mwdot' = {:.6f}\n",
+            vf.reference.length, -P(0, 0), -P(1, 1), -P(2, 2), -P(3, 3), -P(4, 4), -P(5, 5), -P(1, 5), -P(5, 1),
+            -P(2, 4), -P(4, 2));
+        if (!capOut.empty()) co::writeFileAtomic(fs::path(capOut) / "added_mass.json", j.dump(2) + "\n");
+      }
+      std::cout << fmt::format("{} runs in {:.2f} s wall\n", results.size(),
+                               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       return 0;
     }
     if (*geo) return runGeometry(geoFile, geoPanels, geoStl, geoBinary, geoSvg, geoJson, geoSections, geoStrips);

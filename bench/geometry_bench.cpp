@@ -2,6 +2,7 @@
 // most 0.1 s). Run: build/bench/manta_geometry_bench
 #include <benchmark/benchmark.h>
 
+#include "manta/cfd/captive.hpp"
 #include "manta/cfd/mesh.hpp"
 #include "manta/cfd/panel_method.hpp"
 
@@ -43,8 +44,39 @@ void panelSolve(benchmark::State& state) {
   state.counters["panels"] = double(solver.panelCount());
 }
 
+// The whole seed matrix (54 runs) for SUBOFF AFF-8 through the captive interface, from the
+// vehicle to the last row: meshing, one factorisation (linearised deflections), 54 solves.
+void captiveSeedMatrixAff8(benchmark::State& state) {
+  const manta::cfd::Vehicle v = manta::cfd::suboffPreset("AFF-8");
+  manta::cfd::PanelCaptiveOptions o;
+  o.mesh = manta::cfd::MeshOptions::forPanelCount(v, int(state.range(0)));
+  const manta::cfd::CaptiveReference ref{998.13, 1.0e-6, 4.261, 2.013};
+  const auto matrix = manta::cfd::seedMatrix();
+  int panels = 0;
+  for (auto _ : state) {
+    auto solver = manta::cfd::makePanelCaptiveSolver(v, o, ref);
+    for (const auto& c : matrix) panels = solver->run(c).panels;
+  }
+  state.counters["panels"] = panels;
+  state.counters["runs"] = double(matrix.size());
+}
+
+// One undeflected AFF-8 solve with loads (the matrix already factorised).
+void captiveRunAff8(benchmark::State& state) {
+  const manta::cfd::Vehicle v = manta::cfd::suboffPreset("AFF-8");
+  manta::cfd::PanelCaptiveOptions o;
+  o.mesh = manta::cfd::MeshOptions::forPanelCount(v, int(state.range(0)));
+  auto solver = manta::cfd::makePanelCaptiveSolver(v, o, {998.13, 1.0e-6, 4.261, 2.013});
+  manta::cfd::CaptiveCondition c{"drift", 3.0};
+  c.drift = 0.1;
+  solver->run(c);  // factorise outside the timing
+  for (auto _ : state) benchmark::DoNotOptimize(solver->run(c).loads.data());
+}
+
 }  // namespace
 
+BENCHMARK(captiveSeedMatrixAff8)->Arg(2000)->Arg(4000)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(captiveRunAff8)->Arg(4000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(panelSetup)->Arg(1000)->Arg(2000)->Arg(4000)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(panelSolve)->Arg(1000)->Arg(2000)->Arg(4000)->Unit(benchmark::kMillisecond);
 BENCHMARK(meshAff8)->Arg(4000)->Arg(10000)->Arg(40000)->Unit(benchmark::kMillisecond);

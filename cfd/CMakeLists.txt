@@ -9,4 +9,4 @@ add_library(manta_cfd
   src/viscous.cpp
   src/captive.cpp)
 target_include_directories(manta_cfd PUBLIC include)
-target_link_libraries(manta_cfd PUBLIC manta_coefficients Eigen3::Eigen PRIVATE PkgConfig::TOMLPP fmt::fmt)
+target_link_libraries(manta_cfd PUBLIC manta_coefficients Eigen3::Eigen PRIVATE PkgConfig::TOMLPP fmt::fmt OpenMP::OpenMP_CXX)

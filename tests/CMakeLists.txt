@@ -13,7 +13,7 @@ endfunction()
 
 manta_test(coefficients_test coefficients/terms_test.cpp coefficients/coefficient_set_test.cpp
   coefficients/conversions_test.cpp)
-manta_test(cfd_test cfd/geometry_test.cpp cfd/panel_method_test.cpp cfd/lifting_test.cpp cfd/viscous_test.cpp cfd/captive_test.cpp)
+manta_test(cfd_test cfd/geometry_test.cpp cfd/panel_method_test.cpp cfd/lifting_test.cpp cfd/viscous_test.cpp cfd/captive_test.cpp cfd/junction_test.cpp)
 manta_test(eom_test eom/rigid_body_test.cpp eom/hydrostatics_test.cpp eom/vehicle_model_test.cpp)
 manta_test(maneuvers_test maneuvers/stability_test.cpp maneuvers/turning_circle_test.cpp
   maneuvers/zigzag_spiral_test.cpp)

@@ -33,35 +33,48 @@ namespace {
 
 class PanelCaptiveSolver final : public CaptiveSolver {
  public:
-  PanelCaptiveSolver(const Vehicle& v, const MeshOptions& o, const CaptiveReference& ref)
-      : vehicle_(v), mesh_(o), ref_(ref) {
+  PanelCaptiveSolver(const Vehicle& v, const PanelCaptiveOptions& o, const CaptiveReference& ref)
+      : vehicle_(v), options_(o), ref_(ref) {
     vehicle_.validate();
-    mesh_.validate();
+    options_.validate();
   }
   std::string name() const override { return "panel"; }
 
   CaptiveResult run(const CaptiveCondition& c) override {
     const auto t0 = std::chrono::steady_clock::now();
     if (!(c.speed > 0)) throw std::invalid_argument("captive condition: speed must be positive");
-    auto& entry = solverFor(c.rudder, c.sternPlanes, c.bowPlanes);
+    const bool linearised = options_.deflection == DeflectionModel::Linearised;
+    auto& entry = linearised ? solverFor(0, 0, 0) : solverFor(c.rudder, c.sternPlanes, c.bowPlanes);
     const Eigen::Vector3d V = c.velocity(), Omega = c.rotation(), origin(-ref_.originAftOfNose, 0, 0);
     CaptiveResult r;
     r.condition = c;
     r.solver = name();
-    r.loads = entry.solver->motionLoads(entry.solver->steadyMotion(V, Omega, origin), V, Omega, ref_.rho, origin);
-    // Viscous corrections: skin friction and form drag, opposing the motion.
-    const double drag = resistance(entry.vehicle, entry.solver->mesh(), c.speed, ref_.rho, ref_.nu).total;
-    r.loads.head<3>() -= drag * V.normalized();
+    std::vector<Eigen::Vector3d> normals;
+    const bool deflected = c.rudder != 0 || c.sternPlanes != 0 || c.bowPlanes != 0;
+    if (linearised && deflected) normals = deflectedNormals(*entry.solver, c);
+    const auto* bc = normals.empty() ? nullptr : &normals;
+    r.loads =
+        entry.solver->motionLoads(entry.solver->steadyMotion(V, Omega, origin, bc), V, Omega, ref_.rho, origin, bc);
+    // Viscous corrections: skin friction and form drag. Friction is tangential to a slender
+    // body, so it acts along the body axis, on the axial flow (R(U) u/U); the lateral viscous
+    // loads are the cross-flow model's (resolving the drag along the motion instead would add
+    // a spurious linear side force −R sin β).
+    if (options_.friction) {
+      const double drag = resistance(entry.vehicle, entry.solver->mesh(), c.speed, ref_.rho, ref_.nu).total;
+      r.loads[0] -= drag * V.x() / c.speed;
+    }
     // Hull viscous cross-flow (the source of the nonlinear v|v|, w|w|, r|r|, q|q| terms).
-    r.loads += hullCrossFlowLoads(*entry.vehicle.hull, V, Omega, origin, ref_.rho);
+    if (options_.hullCrossFlow) r.loads += hullCrossFlowLoads(*entry.vehicle.hull, V, Omega, origin, ref_.rho);
     const double q = 0.5 * ref_.rho * c.speed * c.speed, L = ref_.length;
     r.prime.head<3>() = r.loads.head<3>() / (q * L * L);
     r.prime.tail<3>() = r.loads.tail<3>() / (q * L * L * L);
     r.panels = entry.solver->panelCount();
     r.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!vehicle_.wings.empty())
-      r.notes = "appendage-hull junction non-conforming: appendage loads not yet verified (docs/panel_method.md)";
     return r;
+  }
+
+  std::optional<Eigen::Matrix<double, 6, 6>> addedMass() override {
+    return solverFor(0, 0, 0).solver->addedMass(ref_.rho, Eigen::Vector3d(-ref_.originAftOfNose, 0, 0));
   }
 
  private:
@@ -69,32 +82,72 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     Vehicle vehicle;
     std::unique_ptr<PanelSolver> solver;
   };
-  // One factorised matrix per deflection state (a deflection changes the geometry).
-  Entry& solverFor(double dr, double ds, double db) {
-    const auto key = std::make_tuple(dr, ds, db);
-    auto it = cache_.find(key);
-    if (it != cache_.end()) return it->second;
-    Entry e{vehicle_, nullptr};
-    for (auto& w : e.vehicle.wings) {
+  static Vehicle deflect(Vehicle v, double dr, double ds, double db) {
+    for (auto& w : v.wings) {
       if (w.control == ControlKind::Rudder) w.deflection = dr;
       if (w.control == ControlKind::SternPlanes) w.deflection = ds;
       if (w.control == ControlKind::BowPlanes) w.deflection = db;
     }
-    e.solver = std::make_unique<PanelSolver>(buildMesh(e.vehicle, mesh_));
+    return v;
+  }
+  // Linearised deflection: the normals of each deflected surface (its sides and tip) turned
+  // by the surface's rotation.
+  std::vector<Eigen::Vector3d> deflectedNormals(const PanelSolver& solver, const CaptiveCondition& c) const {
+    const Vehicle v = deflect(vehicle_, c.rudder, c.sternPlanes, c.bowPlanes);
+    const SurfaceMesh& mesh = solver.mesh();
+    std::vector<int> partOf(mesh.panels.size(), -1);
+    for (std::size_t p = 0; p < mesh.parts.size(); ++p)
+      for (int k = mesh.parts[p].firstPanel; k < mesh.parts[p].firstPanel + mesh.parts[p].panelCount; ++k)
+        partOf[k] = int(p);
+    std::map<std::string, Eigen::Matrix3d> rotation;
+    for (const auto& w : v.wings)
+      if (w.control != ControlKind::None && w.deflection != 0) {
+        rotation[w.name] = deflectionRotation(w);
+        rotation[w.name + "_tip"] = rotation[w.name];
+      }
+    auto n = solver.normals();
+    for (int i = 0; i < int(n.size()); ++i) {
+      const auto it = rotation.find(mesh.parts[partOf[solver.meshPanel(i)]].name);
+      if (it != rotation.end()) n[i] = it->second * n[i];
+    }
+    return n;
+  }
+  // One factorised matrix per geometry: the undeflected vehicle, and with the Geometry
+  // deflection model one per deflection state.
+  Entry& solverFor(double dr, double ds, double db) {
+    const auto key = std::make_tuple(dr, ds, db);
+    auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    Entry e{deflect(vehicle_, dr, ds, db), nullptr};
+    e.solver = std::make_unique<PanelSolver>(buildMesh(e.vehicle, options_.mesh));
     return cache_.emplace(key, std::move(e)).first->second;
   }
 
   Vehicle vehicle_;
-  MeshOptions mesh_;
+  PanelCaptiveOptions options_;
   CaptiveReference ref_;
   std::map<std::tuple<double, double, double>, Entry> cache_;
 };
 
 }  // namespace
 
+std::unique_ptr<CaptiveSolver> makePanelCaptiveSolver(const Vehicle& vehicle, const PanelCaptiveOptions& options,
+                                                      const CaptiveReference& reference) {
+  return std::make_unique<PanelCaptiveSolver>(vehicle, options, reference);
+}
+
 std::unique_ptr<CaptiveSolver> makePanelCaptiveSolver(const Vehicle& vehicle, const MeshOptions& mesh,
                                                       const CaptiveReference& reference) {
-  return std::make_unique<PanelCaptiveSolver>(vehicle, mesh, reference);
+  PanelCaptiveOptions o;
+  o.mesh = mesh;
+  return makePanelCaptiveSolver(vehicle, o, reference);
+}
+
+Eigen::Matrix<double, 6, 6> addedMassPrime(const Eigen::Matrix<double, 6, 6>& M, double rho, double L) {
+  Eigen::Matrix<double, 6, 6> P;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) P(i, j) = M(i, j) / (0.5 * rho * std::pow(L, 3 + (i >= 3) + (j >= 3)));
+  return P;
 }
 
 std::vector<CaptiveCondition> seedMatrix() {

@@ -254,16 +254,21 @@ Eigen::Vector3d wingPoint(const Wing& w, const HullProfile& hull, double xi, dou
   Eigen::Vector3d p = Eigen::Vector3d(-s, 0, 0) + r * es + side * t * et;
   if (w.deflection != 0 && w.control != ControlKind::None) {
     // All-movable surface: rotate about the radial hinge axis through the hinge point.
-    // A rotation by +a about e_s moves the trailing edge towards +e_t; choose the sign so
-    // the trailing edge goes to port for the rudder and down for the planes (spec §1.2).
-    const Eigen::Vector3d target =
-        w.control == ControlKind::Rudder ? Eigen::Vector3d(0, -1, 0) : Eigen::Vector3d(0, 0, 1);
-    const double sign = target.dot(et) >= 0 ? 1.0 : -1.0;
     const double c = w.chordAt(r);
     const Eigen::Vector3d hingePoint = Eigen::Vector3d(-(w.leadingEdgeAt(r) + w.hinge * c), 0, 0) + r * es;
-    p = hingePoint + Eigen::AngleAxisd(sign * w.deflection, es) * (p - hingePoint);
+    p = hingePoint + deflectionRotation(w) * (p - hingePoint);
   }
   return p;
+}
+
+Eigen::Matrix3d deflectionRotation(const Wing& w) {
+  if (w.control == ControlKind::None || w.deflection == 0) return Eigen::Matrix3d::Identity();
+  // A rotation by +a about e_s moves the trailing edge towards +e_t; choose the sign so the
+  // trailing edge goes to port for the rudder and down for the planes (spec §1.2).
+  const Eigen::Vector3d target =
+      w.control == ControlKind::Rudder ? Eigen::Vector3d(0, -1, 0) : Eigen::Vector3d(0, 0, 1);
+  const double sign = target.dot(w.thicknessDirection()) >= 0 ? 1.0 : -1.0;
+  return Eigen::AngleAxisd(sign * w.deflection, w.spanDirection()).toRotationMatrix();
 }
 
 void Vehicle::validate() const {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -29,6 +30,14 @@ MeshOptions MeshOptions::forPanelCount(const Vehicle& v, int panels) {
     const double perWing = (1 - hullShare) * panels / double(v.wings.size());
     o.wingSpanwise = std::max(2, int(std::lround(std::sqrt(perWing / 4.0))));
     o.wingChordwise = std::max(4, int(std::lround(perWing / (2.0 * o.wingSpanwise + 2.0))));
+  }
+  // The hull panels graded into the appendage roots come on top of the cosine stations:
+  // build once and scale the axial count so the hull keeps its share.
+  if (!v.wings.empty()) {
+    const SurfaceMesh m = buildMesh(v, o);
+    const double hull = m.parts.front().panelCount, rest = double(m.panels.size()) - hull;
+    const double want = std::max(0.3 * panels, panels - rest);
+    o.hullAxial = std::max(8, int(std::lround(o.hullAxial * want / hull)));
   }
   return o;
 }
@@ -73,17 +82,167 @@ std::vector<double> cosineSpacing(int n) {
   return t;
 }
 
-void addHull(SurfaceMesh& m, const HullProfile& hull, const MeshOptions& o) {
-  const int N = o.hullAxial, C = o.hullCircumferential;
+// A conforming appendage root: the hull has a ring at every root chord station of the wing
+// and, on those rings, the two hull vertex columns that bound the wing's footprint are moved
+// onto the root section points (r0, ±t) and shared with the wing's root row; the hull panels
+// between them (the footprint, inside the wing) are not emitted. The union of hull and wing
+// is then one watertight surface.
+struct RootJunction {
+  int wing = -1;
+  std::vector<double> s;                              // root stations s_n, n = 0 (LE) .. Nc (TE)
+  std::vector<std::array<Eigen::Vector3d, 2>> point;  // root points on the −e_t / +e_t side
+  int colMinus = 0, colPlus = 0;                      // hull vertex columns bounding the footprint
+  std::vector<std::array<int, 2>> vertex;             // shared vertex indices per station and side
+  int firstRing = -1;                                 // hull ring of s_0
+};
+
+// Vertex columns of a C-column hull that bound a footprint of angular half-width up to
+// thetaMax about the meridian phiF: the nearest columns on each side whose outer neighbour
+// stays at least a third of a panel beyond thetaMax (so moving them keeps the ring ordered).
+// Returns false when the footprint would take most of the ring.
+bool footprintColumns(int C, double phiF, double thetaMax, int& colMinus, int& colPlus) {
+  const double dphi = 2 * M_PI / C;
+  auto offset = [&](int j) { return std::remainder(2 * M_PI * (j + 0.5) / C - phiF, 2 * M_PI); };
+  // Column with the smallest positive offset.
+  int j0 = 0;
+  double best = 1e9;
+  for (int j = 0; j < C; ++j)
+    if (offset(j) > 1e-12 && offset(j) < best) best = offset(j), j0 = j;
+  int steps = 0;
+  colPlus = j0;
+  while (offset(colPlus) + dphi < thetaMax + dphi / 3) colPlus = (colPlus + 1) % C, ++steps;
+  // Mirror: the column with the largest non-positive offset... by symmetry of the search.
+  int jm = 0;
+  best = -1e9;
+  for (int j = 0; j < C; ++j)
+    if (offset(j) < -1e-12 && offset(j) > best) best = offset(j), jm = j;
+  colMinus = jm;
+  while (offset(colMinus) - dphi > -(thetaMax + dphi / 3)) colMinus = (colMinus - 1 + C) % C, ++steps;
+  const int width = (colPlus - colMinus + C) % C;
+  return width + 2 < C && steps < C;
+}
+
+// Plans the conforming roots: root stations and points of each wing (undeflected root), and
+// which wings can conform. Wings whose root chords overlap in s must have the same stations
+// (as the four identical fins of a cruciform tail do); any other wing is left to the
+// non-conforming footprint treatment (its hull panels covered, not cut).
+std::vector<RootJunction> planJunctions(const Vehicle& v, const MeshOptions& o) {
+  std::vector<RootJunction> out;
+  const auto xs = cosineSpacing(o.wingChordwise);
+  const int C = o.hullCircumferential;
+  for (int k = 0; k < int(v.wings.size()); ++k) {
+    Wing w = v.wings[k];
+    w.deflection = 0;  // the root stays on the hull when the surface is deflected
+    RootJunction j;
+    j.wing = k;
+    double thetaMax = 0;
+    bool onHull = true;
+    for (double xi : xs) {
+      const Eigen::Vector3d lo = wingPoint(w, *v.hull, xi, 0, -1), hi = wingPoint(w, *v.hull, xi, 0, +1);
+      const double s = -lo.x(), R = v.hull->radius(s);
+      const double r0 = lo.dot(w.spanDirection()), t = 0.5 * (hi - lo).dot(w.thicknessDirection());
+      if (!(R > 0) || std::abs(std::hypot(r0, t) - R) > 1e-6 * (1 + R)) onHull = false;
+      thetaMax = std::max(thetaMax, std::atan2(t, r0));
+      j.s.push_back(s);
+      j.point.push_back({lo, hi});
+    }
+    if (!onHull) continue;
+    // Stations must increase strictly (a root that folds back cannot carry rings).
+    bool increasing = true;
+    for (std::size_t n = 1; n < j.s.size(); ++n) increasing = increasing && j.s[n] > j.s[n - 1] + 1e-9;
+    if (!increasing || !footprintColumns(C, w.rollAngle, thetaMax, j.colMinus, j.colPlus)) continue;
+    bool compatible = true;
+    for (const auto& other : out) {
+      const bool overlap = j.s.front() < other.s.back() && other.s.front() < j.s.back();
+      if (!overlap) continue;
+      bool same = other.s.size() == j.s.size();
+      for (std::size_t n = 0; same && n < j.s.size(); ++n) same = std::abs(other.s[n] - j.s[n]) < 1e-9;
+      // Same stations: the footprints must not share hull columns.
+      if (same) {
+        const int w1 = (j.colPlus - j.colMinus + C) % C, w2 = (other.colPlus - other.colMinus + C) % C;
+        for (int a = 0; a <= w1 && same; ++a)
+          for (int b = 0; b <= w2 && same; ++b) same = (j.colMinus + a) % C != (other.colMinus + b) % C;
+      }
+      compatible = compatible && same;
+    }
+    if (compatible) out.push_back(std::move(j));
+  }
+  return out;
+}
+
+void addHull(SurfaceMesh& m, const HullProfile& hull, const MeshOptions& o, std::vector<RootJunction>& junctions) {
+  const int C = o.hullCircumferential;
   const double L = hull.length();
-  const auto st = cosineSpacing(N);  // clustered at nose and tail
+  // Axial stations. The root chords are fixed intervals carrying the roots' own (cosine)
+  // stations; the gaps between them are filled with stations equidistributed against a
+  // target panel length h(s) = min(h_cos(s), h_e + (g − 1) d_e): the hull's cosine spacing
+  // h_cos = (π/N) √(s (L − s)), limited near each root end e (first root interval h_e, at
+  // distance d_e) so the panel length grows by about g = 1.5 per panel away from the root. An
+  // abrupt jump from the fine root stations to the coarse mid-body panels would spoil the
+  // surface velocity at the junction.
+  constexpr double kGrowth = 1.5;
+  const int Nbase = o.hullAxial;
+  std::vector<std::pair<double, double>> fixed;  // root intervals, merged
+  for (const auto& j : junctions) fixed.emplace_back(j.s.front(), j.s.back());
+  std::sort(fixed.begin(), fixed.end());
+  auto hRoot = [&](double x) {
+    double h = 1e300;
+    for (const auto& j : junctions) {
+      const double n = double(j.s.size());
+      const double hLe = j.s[1] - j.s[0], hTe = j.s[n - 1] - j.s[n - 2];
+      if (x <= j.s.front()) h = std::min(h, hLe + (kGrowth - 1) * (j.s.front() - x));
+      if (x >= j.s.back()) h = std::min(h, hTe + (kGrowth - 1) * (x - j.s.back()));
+    }
+    return h;
+  };
+  std::vector<double> stations;
+  for (const auto& j : junctions) stations.insert(stations.end(), j.s.begin(), j.s.end());
+  std::vector<std::pair<double, double>> gaps;
+  double from = 0;
+  for (const auto& [a0, b0] : fixed) {
+    if (a0 > from) gaps.emplace_back(from, a0);
+    from = std::max(from, b0);
+  }
+  gaps.emplace_back(from, L);
+  for (const auto& [a0, b0] : gaps) {
+    // In θ, s = L (1 − cos θ)/2, the cosine spacing is uniform (N/π panels per radian).
+    const double ta = std::acos(1 - 2 * a0 / L), tb = std::acos(1 - 2 * b0 / L);
+    auto density = [&](double th) {
+      const double x = 0.5 * L * (1 - std::cos(th)), dxdth = 0.5 * L * std::sin(th);
+      return std::max(Nbase / M_PI, dxdth / hRoot(x));
+    };
+    const int M = 2000;
+    std::vector<double> cum(M + 1, 0.0);
+    for (int k = 1; k <= M; ++k) {
+      const double t0 = ta + (tb - ta) * (k - 1) / M, t1 = ta + (tb - ta) * k / M;
+      cum[k] = cum[k - 1] + 0.5 * (density(t0) + density(t1)) * (t1 - t0);
+    }
+    const int n = std::max(1, int(std::lround(cum[M])));
+    stations.push_back(a0);
+    stations.push_back(b0);
+    for (int k = 1, seg = 1; k < n; ++k) {
+      const double target = cum[M] * k / n;
+      while (cum[seg] < target) ++seg;
+      const double f = (target - cum[seg - 1]) / (cum[seg] - cum[seg - 1]);
+      const double th = ta + (tb - ta) * (seg - 1 + f) / M;
+      stations.push_back(0.5 * L * (1 - std::cos(th)));
+    }
+  }
+  std::sort(stations.begin(), stations.end());
+  stations.erase(std::unique(stations.begin(), stations.end(), [](double a, double b) { return b - a < 1e-9; }),
+                 stations.end());
+  const int N = int(stations.size()) - 1;
+  for (auto& j : junctions) {
+    j.firstRing = int(std::lower_bound(stations.begin(), stations.end(), j.s.front() - 1e-9) - stations.begin());
+    j.vertex.clear();
+  }
   const int first = int(m.panels.size());
   // Area-preserving rings: the C-gon of circumradius k r has the area of the circle of
   // radius r, so sectional areas (and the volume) carry no faceting error.
   const double dphi = 2 * M_PI / C, k = std::sqrt(dphi / std::sin(dphi));
   std::vector<std::vector<int>> ring(N + 1);
   for (int i = 0; i <= N; ++i) {
-    const double s = L * st[i], r = (i == 0 || i == N) ? 0.0 : hull.radius(s);
+    const double s = stations[i], r = (i == 0 || i == N) ? 0.0 : hull.radius(s);
     if (r == 0) {
       m.vertices.emplace_back(-s, 0, 0);
       ring[i].assign(C, int(m.vertices.size()) - 1);
@@ -97,17 +256,51 @@ void addHull(SurfaceMesh& m, const HullProfile& hull, const MeshOptions& o) {
       ring[i].push_back(int(m.vertices.size()) - 1);
     }
   }
+  // Root rings: the bounding columns become the root points; the columns between them
+  // collapse onto the leading- and trailing-edge points (which have zero thickness), and
+  // elsewhere are only used by footprint panels, which are not emitted.
+  for (auto& j : junctions) {
+    const int n = int(j.s.size());
+    for (int a = 0; a < n; ++a) {
+      const int i = j.firstRing + a;
+      std::array<int, 2> v{};
+      // The wing's section loop has one vertex at the leading and one at the trailing edge.
+      const bool pointed = a == 0 || a == n - 1;
+      m.vertices.push_back(j.point[a][0]);
+      v[0] = int(m.vertices.size()) - 1;
+      if (pointed) {
+        v[1] = v[0];
+      } else {
+        m.vertices.push_back(j.point[a][1]);
+        v[1] = int(m.vertices.size()) - 1;
+      }
+      j.vertex.push_back(v);
+      const int width = (j.colPlus - j.colMinus + C) % C;
+      for (int c = 0; c <= width; ++c) ring[i][(j.colMinus + c) % C] = c == width ? v[1] : v[0];
+    }
+  }
+  auto inFootprint = [&](int i, int col) {
+    for (const auto& j : junctions) {
+      if (i < j.firstRing || i >= j.firstRing + int(j.s.size()) - 1) continue;
+      const int width = (j.colPlus - j.colMinus + C) % C;
+      if ((col - j.colMinus + C) % C < width) return true;
+    }
+    return false;
+  };
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < C; ++j) {
+      if (inFootprint(i, j)) continue;
       const int jn = (j + 1) % C;
       m.panels.push_back({ring[i][j], ring[i + 1][j], ring[i + 1][jn], ring[i][jn]});
     }
   const int count = int(m.panels.size()) - first;
+  // Orientation from the hull alone (the footprint holes change its volume only slightly).
   if (signedVolume(m, first, count) < 0) flip(m, first, count);
   m.parts.push_back({"hull", first, count, true});
 }
 
-void addWing(SurfaceMesh& m, const Wing& w, const HullProfile& hull, const MeshOptions& o) {
+void addWing(SurfaceMesh& m, const Wing& w, const HullProfile& hull, const MeshOptions& o,
+             const RootJunction* junction) {
   const int Nc = o.wingChordwise, Ns = o.wingSpanwise, loop = 2 * Nc;
   const auto xs = cosineSpacing(Nc);  // clustered at leading and trailing edges
   const auto es = cosineSpacing(Ns);  // clustered at root and tip
@@ -121,6 +314,12 @@ void addWing(SurfaceMesh& m, const Wing& w, const HullProfile& hull, const MeshO
   std::vector<std::vector<int>> idx(Ns + 1, std::vector<int>(loop));
   for (int j = 0; j <= Ns; ++j)
     for (int k = 0; k < loop; ++k) {
+      if (j == 0 && junction) {
+        // Conforming root: the hull's root vertices (undeflected; a deflected surface twists
+        // over its first spanwise panel from the hull to the deflected section).
+        idx[j][k] = k <= Nc ? junction->vertex[Nc - k][0] : junction->vertex[k - Nc][1];
+        continue;
+      }
       if (closesAtTip && j == Ns && k > Nc) {
         idx[j][k] = idx[j][loop - k];  // zero thickness at the top of the sail cap
         continue;
@@ -154,16 +353,14 @@ void addWing(SurfaceMesh& m, const Wing& w, const HullProfile& hull, const MeshO
       if (m.areaVector(int(m.panels.size()) - 1).dot(outward * w.spanDirection()) < 0)
         flip(m, int(m.panels.size()) - 1, 1);
     }
-    m.parts.push_back({w.name + name, cf, int(m.panels.size()) - cf, wetted});
+    m.parts.push_back({w.name + name, cf, int(m.panels.size()) - cf, wetted, junction != nullptr && !wetted});
   };
   m.parts.push_back({w.name, first, sideCount, true});
-  const std::size_t sidePart = m.parts.size() - 1;
   cap(0, "_root", false, -1.0);
   if (!closesAtTip) cap(Ns, "_tip", true, +1.0);
   // Orient the side panels so the closed solid has a positive volume.
   const int solidCount = int(m.panels.size()) - first;
   if (signedVolume(m, first, solidCount) < 0) flip(m, first, sideCount);
-  (void)sidePart;
   TrailingEdge te;
   te.part = w.name;
   for (int j = 0; j < Ns; ++j) {
@@ -205,14 +402,21 @@ SurfaceMesh buildMesh(const Vehicle& vehicle, const MeshOptions& options) {
   vehicle.validate();
   options.validate();
   SurfaceMesh m;
-  addHull(m, *vehicle.hull, options);
-  for (const auto& w : vehicle.wings) addWing(m, w, *vehicle.hull, options);
+  auto junctions = options.conformingRoots ? planJunctions(vehicle, options) : std::vector<RootJunction>{};
+  addHull(m, *vehicle.hull, options, junctions);
+  std::vector<const RootJunction*> junctionOf(vehicle.wings.size(), nullptr);
+  for (const auto& j : junctions) junctionOf[j.wing] = &j;
+  for (std::size_t k = 0; k < vehicle.wings.size(); ++k)
+    addWing(m, vehicle.wings[k], *vehicle.hull, options, junctionOf[k]);
   for (const auto& r : vehicle.rings) addRing(m, r, options);
-  // Footprints: a hull panel is covered when its centroid, seen in a wing's section frame,
-  // lies within the root section (0 <= xi <= 1, |t| below the half-thickness there).
+  // Footprints of the non-conforming roots: a hull panel is covered when its centroid, seen
+  // in a wing's section frame, lies within the root section (0 <= xi <= 1, |t| below the
+  // half-thickness there).
   m.covered.assign(m.panels.size(), 0);
   const MeshPart& hull = m.parts.front();
-  for (const auto& w : vehicle.wings) {
+  for (std::size_t k = 0; k < vehicle.wings.size(); ++k) {
+    if (junctionOf[k]) continue;
+    const Wing& w = vehicle.wings[k];
     const Eigen::Vector3d es = w.spanDirection(), et = w.thicknessDirection();
     for (int i = hull.firstPanel; i < hull.firstPanel + hull.panelCount; ++i) {
       const Eigen::Vector3d c = m.centroid(i);
@@ -278,16 +482,47 @@ SurfaceMesh isolatedWingMesh(double span, const std::function<double(double)>& c
 }
 
 namespace {
-// The closed solids: the hull, and each wing with its caps (parts that follow it).
-std::vector<std::pair<int, int>> solids(const SurfaceMesh& m) {
-  std::vector<std::pair<int, int>> out;
+bool isCap(const MeshPart& p) {
+  return p.name.size() > 5 && (p.name.rfind("_root") == p.name.size() - 5 || p.name.rfind("_tip") == p.name.size() - 4);
+}
+
+// The vehicle's surface as named bodies: the hull, and each wing with the caps that follow
+// it. Root caps of conforming roots are not part of it (the hull is cut there instead).
+struct Body {
+  std::string name;
+  std::vector<std::pair<int, int>> ranges;  // (first panel, count)
+};
+std::vector<Body> surfaceBodies(const SurfaceMesh& m) {
+  std::vector<Body> out;
   for (const auto& p : m.parts) {
-    const bool cap =
-        p.name.size() > 5 && (p.name.rfind("_root") == p.name.size() - 5 || p.name.rfind("_tip") == p.name.size() - 4);
-    if (cap && !out.empty())
-      out.back().second += p.panelCount;
+    if (p.insideHull) continue;
+    if (isCap(p) && !out.empty())
+      out.back().ranges.emplace_back(p.firstPanel, p.panelCount);
     else
-      out.emplace_back(p.firstPanel, p.panelCount);
+      out.push_back({p.name, {{p.firstPanel, p.panelCount}}});
+  }
+  return out;
+}
+
+// Closed solids for checking: each wing with all its caps, and the hull closed over its cut
+// footprints by the conforming root caps taken with the opposite orientation.
+struct Solid {
+  std::vector<std::pair<int, int>> ranges;
+  std::vector<double> sign;
+};
+std::vector<Solid> closedSolids(const SurfaceMesh& m) {
+  std::vector<Solid> out;
+  int hull = -1;
+  for (const auto& p : m.parts) {
+    if (isCap(p) && !out.empty()) {
+      out.back().ranges.emplace_back(p.firstPanel, p.panelCount);
+      out.back().sign.push_back(1.0);
+      if (p.insideHull && hull >= 0)
+        out[hull].ranges.emplace_back(p.firstPanel, p.panelCount), out[hull].sign.push_back(-1.0);
+    } else {
+      out.push_back({{{p.firstPanel, p.panelCount}}, {1.0}});
+      if (p.name == "hull") hull = int(out.size()) - 1;
+    }
   }
   return out;
 }
@@ -305,28 +540,49 @@ MeshQuality checkMesh(const SurfaceMesh& m) {
     q.minPanelArea = std::min(q.minPanelArea, a);
     if (a < 1e-12 * mean) ++q.degeneratePanels;
   }
-  for (auto [first, count] : solids(m)) {
+  for (const auto& solid : closedSolids(m)) {
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    double area = 0;
-    for (int i = first; i < first + count; ++i) n += m.areaVector(i), area += m.area(i);
+    double area = 0, volume = 0;
+    for (std::size_t r = 0; r < solid.ranges.size(); ++r) {
+      const auto [first, count] = solid.ranges[r];
+      for (int i = first; i < first + count; ++i) n += solid.sign[r] * m.areaVector(i), area += m.area(i);
+      volume += solid.sign[r] * signedVolume(m, first, count);
+    }
     q.maxClosureError = std::max(q.maxClosureError, n.norm() / area);
-    q.minVolume = std::min(q.minVolume, signedVolume(m, first, count));
+    q.minVolume = std::min(q.minVolume, volume);
   }
+  // Watertightness of the vehicle surface: every edge (between distinct vertices) of the
+  // panels that form it, shared by exactly two of them.
+  std::map<std::pair<int, int>, int> edges;
+  for (const auto& body : surfaceBodies(m))
+    for (auto [first, count] : body.ranges)
+      for (int i = first; i < first + count; ++i) {
+        if (!m.covered.empty() && m.covered[i]) continue;
+        const auto& p = m.panels[i];
+        for (int e = 0; e < 4; ++e) {
+          const int a = p[e], b = p[(e + 1) % 4];
+          if (a != b) ++edges[{std::min(a, b), std::max(a, b)}];
+        }
+      }
+  for (const auto& [e, uses] : edges)
+    if (uses != 2) ++q.openEdges;
   return q;
 }
 
 MeshHydrostatics meshHydrostatics(const SurfaceMesh& m) {
   MeshHydrostatics h;
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-  for (auto [first, count] : solids(m)) {
-    Eigen::Vector3d mo;
-    h.volume += signedVolume(m, first, count, &mo);
-    moment += mo;
-  }
+  for (const auto& body : surfaceBodies(m))
+    for (auto [first, count] : body.ranges) {
+      Eigen::Vector3d mo;
+      h.volume += signedVolume(m, first, count, &mo);
+      moment += mo;
+    }
   h.centreOfBuoyancy = moment / h.volume;
   for (const auto& p : m.parts)
     if (p.wetted)
-      for (int i = p.firstPanel; i < p.firstPanel + p.panelCount; ++i) h.wettedArea += m.area(i);
+      for (int i = p.firstPanel; i < p.firstPanel + p.panelCount; ++i)
+        if (m.covered.empty() || !m.covered[i]) h.wettedArea += m.area(i);
   return h;
 }
 
@@ -409,21 +665,20 @@ void forEachTriangle(const SurfaceMesh& m, int first, int count, F&& f) {
 void writeStlAscii(const SurfaceMesh& m, const std::filesystem::path& file) {
   std::ostringstream o;
   o.precision(9);
-  // One solid per closed body so snappyHexMesh sees named regions (caps belong to their wing).
-  const auto bodies = solids(m);
-  std::size_t part = 0;
-  for (auto [first, count] : bodies) {
-    while (part < m.parts.size() && m.parts[part].firstPanel != first) ++part;
-    const std::string name = part < m.parts.size() ? m.parts[part].name : "body";
+  // One solid per body so snappyHexMesh sees named regions (caps belong to their wing); with
+  // conforming roots the bodies together form one watertight surface.
+  for (const auto& body : surfaceBodies(m)) {
+    const std::string& name = body.name;
     o << "solid " << name << "\n";
-    forEachTriangle(m, first, count, [&](const std::array<int, 3>& t) {
-      const Eigen::Vector3d &A = m.vertices[t[0]], &B = m.vertices[t[1]], &C = m.vertices[t[2]];
-      Eigen::Vector3d n = (B - A).cross(C - A);
-      if (n.norm() > 0) n.normalize();
-      o << "  facet normal " << n.x() << " " << n.y() << " " << n.z() << "\n    outer loop\n";
-      for (const auto* v : {&A, &B, &C}) o << "      vertex " << v->x() << " " << v->y() << " " << v->z() << "\n";
-      o << "    endloop\n  endfacet\n";
-    });
+    for (auto [first, count] : body.ranges)
+      forEachTriangle(m, first, count, [&](const std::array<int, 3>& t) {
+        const Eigen::Vector3d &A = m.vertices[t[0]], &B = m.vertices[t[1]], &C = m.vertices[t[2]];
+        Eigen::Vector3d n = (B - A).cross(C - A);
+        if (n.norm() > 0) n.normalize();
+        o << "  facet normal " << n.x() << " " << n.y() << " " << n.z() << "\n    outer loop\n";
+        for (const auto* v : {&A, &B, &C}) o << "      vertex " << v->x() << " " << v->y() << " " << v->z() << "\n";
+        o << "    endloop\n  endfacet\n";
+      });
     o << "endsolid " << name << "\n";
   }
   const auto tmp = file.string() + ".tmp";
@@ -437,7 +692,9 @@ void writeStlAscii(const SurfaceMesh& m, const std::filesystem::path& file) {
 
 void writeStlBinary(const SurfaceMesh& m, const std::filesystem::path& file) {
   std::vector<std::array<int, 3>> tris;
-  forEachTriangle(m, 0, int(m.panels.size()), [&](const std::array<int, 3>& t) { tris.push_back(t); });
+  for (const auto& body : surfaceBodies(m))
+    for (auto [first, count] : body.ranges)
+      forEachTriangle(m, first, count, [&](const std::array<int, 3>& t) { tris.push_back(t); });
   const auto tmp = file.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary);

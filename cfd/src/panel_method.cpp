@@ -1,6 +1,7 @@
 #include "manta/cfd/panel_method.hpp"
 
 #include <cmath>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 
@@ -53,6 +54,11 @@ struct PanelSolver::Impl {
   std::vector<double> area;
   Eigen::MatrixXd S;  // source influence
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  // Influence matrix without the wakes (lifting geometries only) and its factorisation, made
+  // on first use by addedMass().
+  Eigen::MatrixXd bodyOnly;
+  mutable Eigen::PartialPivLU<Eigen::MatrixXd> bodyOnlyLu;
+  mutable std::once_flag bodyOnlyFactorised;
   // Least-squares surface-gradient operators: for each panel its neighbours and the 3×k
   // matrix mapping neighbour differences (φ_k − φ_i) to the tangential gradient.
   std::vector<std::vector<int>> neighbours;
@@ -67,10 +73,11 @@ struct PanelSolver::Impl {
 
   // F = −∮ p n dS and its moment about `origin`, p(i) the pressure p − p∞ on panel i.
   template <class Pressure>
-  Eigen::Matrix<double, 6, 1> integratePressure(const Pressure& p, const Eigen::Vector3d& origin) const {
+  Eigen::Matrix<double, 6, 1> integratePressure(const Pressure& p, const Eigen::Vector3d& origin,
+                                                const std::vector<Eigen::Vector3d>* normals = nullptr) const {
     Eigen::Matrix<double, 6, 1> F = Eigen::Matrix<double, 6, 1>::Zero();
     for (int i = 0; i < int(panels.size()); ++i) {
-      const Eigen::Vector3d dF = -p(i) * area[i] * normal[i];
+      const Eigen::Vector3d dF = -p(i) * area[i] * (normals ? (*normals)[i] : normal[i]);
       F.head<3>() += dF;
       F.tail<3>() += (centroid[i] - origin).cross(dF);
     }
@@ -117,6 +124,8 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh) : impl_(std::make_unique<Impl>
     for (int e = 0; e < 4; ++e) s = std::max(s, (mesh.vertices[q[e]] - mesh.vertices[q[(e + 2) % 4]]).norm());
     size[k] = s;
   }
+  // Columns are independent: one thread per block of source panels.
+#pragma omp parallel for schedule(dynamic, 16)
   for (int k = 0; k < N; ++k) {
     const auto& q = mesh.panels[I.panels[k]];
     for (int i = 0; i < N; ++i) {
@@ -129,17 +138,15 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh) : impl_(std::make_unique<Impl>
         dbl = -I.area[k] * R.dot(I.normal[k]) / (kFourPi * r * r * r);
       } else {
         src = dbl = 0;
-        // Self panel: the collocation point is projected into each triangle's plane, so the
-        // doublet takes its principal value (0) and the source its in-plane value.
-        for (auto t : {std::array<int, 3>{q[0], q[1], q[2]}, std::array<int, 3>{q[0], q[2], q[3]}}) {
-          if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
-          const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-          Eigen::Vector3d p = P;
-          if (i == k) {
-            const Eigen::Vector3d nt = (b - a).cross(c - a).normalized();
-            p = P - (P - a).dot(nt) * nt;
-          }
-          const auto inf = triangleInfluence(p, a, b, c);
+        // Near field: the quadrilateral as four flat triangles about its centroid (a split
+        // that is the same for a panel and its mirror image, unlike a diagonal; a non-planar
+        // panel next to an appendage root would otherwise break the vehicle's symmetry). For
+        // the self panel the collocation point is the common apex, in every triangle's plane,
+        // so the doublet takes its principal value 0.
+        const Eigen::Vector3d& c = I.centroid[k];
+        for (int e = 0; e < 4; ++e) {
+          if (q[e] == q[(e + 1) % 4]) continue;
+          const auto inf = triangleInfluence(P, c, mesh.vertices[q[e]], mesh.vertices[q[(e + 1) % 4]]);
           src += inf.source;
           if (i != k) dbl += inf.doublet;
         }
@@ -149,6 +156,9 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh) : impl_(std::make_unique<Impl>
     }
   }
   // Wakes: constant-strength doublet strips from each trailing-edge segment straight aft.
+  // The added masses are those of the impulsive start, before any vorticity is shed, so they
+  // come from the matrix without the wakes: keep it when there are any.
+  if (!mesh.trailingEdges.empty()) I.bodyOnly = A;
   Eigen::Vector3d lo = mesh.vertices[0], hi = mesh.vertices[0];
   for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   const Eigen::Vector3d downstream(-50.0 * (hi - lo).norm(), 0, 0);
@@ -166,6 +176,7 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh) : impl_(std::make_unique<Impl>
     const Eigen::Vector3d c = w.b + downstream, d = w.a + downstream;
     Eigen::Vector3d v0 = w.a, v1 = w.b, v2 = c, v3 = d;
     if ((v2 - v0).cross(v3 - v1).dot(w.normal) < 0) std::swap(v1, v3);
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < N; ++i) {
       const double dbl =
           triangleInfluence(I.centroid[i], v0, v1, v2).doublet + triangleInfluence(I.centroid[i], v0, v2, v3).doublet;
@@ -251,14 +262,19 @@ PanelSolver::FlowSolution PanelSolver::uniformFlow(const Eigen::Vector3d& V) con
 }
 
 PanelSolver::FlowSolution PanelSolver::steadyMotion(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
-                                                    const Eigen::Vector3d& origin) const {
+                                                    const Eigen::Vector3d& origin,
+                                                    const std::vector<Eigen::Vector3d>* normals) const {
   const auto& I = *impl_;
   const int N = panelCount();
+  if (normals && int(normals->size()) != N)
+    throw std::invalid_argument("steadyMotion: one boundary-condition normal per panel required");
   Eigen::VectorXd sigma(N);
   std::vector<Eigen::Vector3d> VB(N);
   for (int i = 0; i < N; ++i) {
     VB[i] = V + Omega.cross(I.centroid[i] - origin);
-    sigma[i] = I.normal[i].dot(VB[i]);  // the fluid follows the body's normal motion
+    // The fluid follows the body's normal motion; a deflected control surface moves its
+    // normal (linearised boundary condition, the panel itself stays in place).
+    sigma[i] = (normals ? (*normals)[i] : I.normal[i]).dot(VB[i]);
   }
   FlowSolution f;
   f.phi = solve(sigma);
@@ -275,10 +291,14 @@ PanelSolver::FlowSolution PanelSolver::steadyMotion(const Eigen::Vector3d& V, co
 
 Eigen::Matrix<double, 6, 1> PanelSolver::motionLoads(const FlowSolution& flow, const Eigen::Vector3d& V,
                                                      const Eigen::Vector3d& /*Omega*/, double rho,
-                                                     const Eigen::Vector3d& origin) const {
+                                                     const Eigen::Vector3d& origin,
+                                                     const std::vector<Eigen::Vector3d>* normals) const {
   const double q = 0.5 * rho * V.squaredNorm();
-  return impl_->integratePressure([&](int i) { return q * flow.cp[i]; }, origin);
+  return impl_->integratePressure([&](int i) { return q * flow.cp[i]; }, origin, normals);
 }
+
+std::vector<Eigen::Vector3d> PanelSolver::normals() const { return impl_->normal; }
+int PanelSolver::meshPanel(int i) const { return impl_->panels.at(i); }
 
 Eigen::Matrix<double, 6, 1> PanelSolver::pressureLoads(const FlowSolution& flow, const Eigen::Vector3d& V, double rho,
                                                        const Eigen::Vector3d& origin) const {
@@ -295,7 +315,16 @@ Eigen::Matrix<double, 6, 6> PanelSolver::addedMass(double rho, const Eigen::Vect
     Ngen.block<1, 3>(i, 0) = I.normal[i].transpose();
     Ngen.block<1, 3>(i, 3) = (I.centroid[i] - origin).cross(I.normal[i]).transpose();
   }
-  const Eigen::MatrixXd phi = impl_->lu.solve(-(I.S * Ngen));  // six radiation potentials
+  // Six radiation potentials, without circulation (no Kutta condition: non-circulatory
+  // added mass, symmetric by Green's theorem).
+  const Eigen::MatrixXd rhs = -(I.S * Ngen);
+  Eigen::MatrixXd phi;
+  if (I.bodyOnly.size() > 0) {
+    std::call_once(I.bodyOnlyFactorised, [&] { I.bodyOnlyLu.compute(I.bodyOnly); });
+    phi = I.bodyOnlyLu.solve(rhs);
+  } else {
+    phi = I.lu.solve(rhs);
+  }
   Eigen::VectorXd a(N);
   for (int i = 0; i < N; ++i) a[i] = I.area[i];
   Eigen::Matrix<double, 6, 6> M = -rho * Ngen.transpose() * a.asDiagonal() * phi;  // m_ij = −ρ ∮ φ_j n_i dS

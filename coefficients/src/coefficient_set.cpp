@@ -373,7 +373,11 @@ void writeFileAtomic(const std::filesystem::path& file, const std::string& text)
   namespace fs = std::filesystem;
   fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   fs::create_directories(dir);
-  fs::path tmp = dir / ("." + file.filename().string() + ".tmp." + std::to_string(::getpid()));
+  std::string name = ".";  // appended piecewise: GCC 12 misreports "." + string (-Wrestrict)
+  name += file.filename().string();
+  name += ".tmp.";
+  name += std::to_string(::getpid());
+  const fs::path tmp = dir / name;
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(tmp.string(), "(file)", "cannot open for writing");

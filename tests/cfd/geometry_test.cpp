@@ -167,7 +167,9 @@ TEST(Geometry, SectionalWidthsSeeTheSail) {
   EXPECT_LT(hMid, 0.254 + 1.5625 * kFt + 1e-3);
 }
 
-TEST(Geometry, StlIsClosedPerSolid) {
+// The STL has one named solid per body (hull, each wing with its caps) and together they
+// form one watertight surface: the hull is cut along the roots, so no solid is closed alone.
+TEST(Geometry, StlIsWatertight) {
   const auto m = buildMesh(suboffPreset("AFF-8"), {40, 16, 8, 4});
   const std::string file = testing::TempDir() + "/aff8.stl";
   writeStlAscii(m, file);
@@ -181,15 +183,14 @@ TEST(Geometry, StlIsClosedPerSolid) {
     return a < b ? std::make_pair(a, b) : std::make_pair(b, a);
   };
   while (std::getline(in, line)) {
-    if (line.rfind("solid ", 0) == 0) ++solids, edges.clear();
+    if (line.rfind("solid ", 0) == 0) ++solids;
     if (line.find("vertex") != std::string::npos) tri.push_back(line.substr(line.find("vertex") + 7));
     if (tri.size() == 3) {
       for (int k = 0; k < 3; ++k) ++edges[key(tri[k], tri[(k + 1) % 3])];
       tri.clear();
     }
-    if (line.rfind("endsolid", 0) == 0)
-      for (const auto& [e, n] : edges) manifold &= (n == 2);
   }
+  for (const auto& [e, n] : edges) manifold &= (n == 2);
   EXPECT_EQ(solids, 6);   // the hull and five wings
   EXPECT_TRUE(manifold);  // every edge shared by exactly two triangles: watertight
   const std::string bin = testing::TempDir() + "/aff8_bin.stl";

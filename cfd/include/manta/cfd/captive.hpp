@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,10 +57,38 @@ class CaptiveSolver {
   virtual ~CaptiveSolver() = default;
   virtual std::string name() const = 0;
   virtual CaptiveResult run(const CaptiveCondition& condition) = 0;
+  /// 6×6 added-mass matrix about the moment origin, body axes, SI (kg, kg m, kg m²), for a
+  /// solver that can give it (potential flow); steady RANS cannot.
+  virtual std::optional<Eigen::Matrix<double, 6, 6>> addedMass() { return std::nullopt; }
 };
 
-/// The embedded solver: panel method (one factorised matrix per deflection state) plus the
-/// viscous corrections available so far (skin friction and form drag along −x).
+/// The added-mass matrix in the prime system: m_ij / (½ρ L^(3 + [i ≥ 3] + [j ≥ 3])).
+Eigen::Matrix<double, 6, 6> addedMassPrime(const Eigen::Matrix<double, 6, 6>& M, double rho, double length);
+
+/// How the panel solver represents a control deflection.
+enum class DeflectionModel {
+  /// The surface's panels stay in place and their normals turn with it (a transpiration
+  /// boundary condition, second-order error in the deflection): one factorised matrix serves
+  /// every run. The default.
+  Linearised,
+  /// The surface is re-meshed at its deflection (its first spanwise panel twists from the
+  /// undeflected root on the hull to the deflected section) and a new matrix is factorised
+  /// per deflection state. For checking the linearised model.
+  Geometry,
+};
+
+/// Options of the embedded solver; validate() throws std::invalid_argument naming the field.
+struct PanelCaptiveOptions {
+  MeshOptions mesh;
+  DeflectionModel deflection = DeflectionModel::Linearised;
+  bool friction = true;       ///< skin friction and form drag (ITTC-1957, Hoerner form factors)
+  bool hullCrossFlow = true;  ///< hull viscous cross-flow strips (Hoerner C_dc, Allen & Perkins η)
+  void validate() const { mesh.validate(); }
+};
+
+/// The embedded solver: panel method plus the viscous corrections of viscous.hpp.
+std::unique_ptr<CaptiveSolver> makePanelCaptiveSolver(const Vehicle& vehicle, const PanelCaptiveOptions& options,
+                                                      const CaptiveReference& reference);
 std::unique_ptr<CaptiveSolver> makePanelCaptiveSolver(const Vehicle& vehicle, const MeshOptions& mesh,
                                                       const CaptiveReference& reference);
 

@@ -115,4 +115,8 @@ Vehicle suboffPreset(const std::string& configuration);
 /// hull intersection, 1 at the tip), side +1 / -1 (towards +e_t / -e_t). Deflection applied.
 Eigen::Vector3d wingPoint(const Wing& w, const HullProfile& hull, double xi, double eta, int side);
 
+/// Rotation of an all-movable surface at its deflection (about its radial hinge axis e_s;
+/// identity for a fixed surface or zero deflection).
+Eigen::Matrix3d deflectionRotation(const Wing& w);
+
 }  // namespace manta::cfd

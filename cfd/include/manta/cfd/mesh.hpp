@@ -16,6 +16,9 @@ struct MeshOptions {
   int hullCircumferential = 32;  ///< panels around the hull
   int wingChordwise = 12;        ///< panels per side along the chord
   int wingSpanwise = 6;          ///< panels along the span
+  /// Cut the hull along each appendage root and share the root vertices (a watertight
+  /// junction); false keeps the hull whole and drops the hull panels under the roots.
+  bool conformingRoots = true;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
   /// Resolution that gives about `panels` panels in total for this vehicle.
@@ -27,6 +30,9 @@ struct MeshPart {
   std::string name;
   int firstPanel = 0, panelCount = 0;
   bool wetted = true;  ///< false for closure caps hidden inside the hull (wing roots)
+  /// A root cap of a conforming root: the hull is cut there, so the cap is not part of the
+  /// vehicle's surface (it only closes the wing as a solid of its own).
+  bool insideHull = false;
 };
 
 /// Trailing edge of one wing: the TE vertex pairs along the span and, for each TE segment,
@@ -71,6 +77,7 @@ struct MeshQuality {
   double minVolume = 0;        ///< smallest enclosed volume of a part [m^3]
   double minPanelArea = 0;     ///< [m^2]
   int degeneratePanels = 0;    ///< panels with area below 1e-12 of the mean
+  int openEdges = 0;           ///< edges of the vehicle surface not shared by exactly two panels
 };
 MeshQuality checkMesh(const SurfaceMesh& mesh);
 
@@ -78,7 +85,7 @@ MeshQuality checkMesh(const SurfaceMesh& mesh);
 struct MeshHydrostatics {
   double volume = 0;                                           ///< [m^3]
   Eigen::Vector3d centreOfBuoyancy = Eigen::Vector3d::Zero();  ///< geometry frame [m]
-  double wettedArea = 0;                                       ///< hull + appendages, root caps excluded [m^2]
+  double wettedArea = 0;  ///< hull + appendages, root caps and covered hull panels excluded [m^2]
 };
 MeshHydrostatics meshHydrostatics(const SurfaceMesh& mesh);
 

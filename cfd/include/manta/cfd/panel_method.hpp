@@ -17,8 +17,10 @@
 // order in the flow angle. Loads on wings come from surface pressure; lift and induced drag
 // also from the Trefftz plane.
 //
-// Wing roots on a hull: the root caps (inside the hull) are dropped and the hull is not
-// cut under the appendage footprint; a proper junction treatment is still to come.
+// Wing roots on a hull: with conforming roots (the default mesh) the hull is cut along each
+// root and shares its vertices with the wing, so hull and appendages form one watertight
+// surface; otherwise the hull panels under a root are dropped (a leaky junction, kept only
+// for comparison).
 #pragma once
 
 #include <Eigen/Dense>
@@ -62,13 +64,23 @@ class PanelSolver {
   /// (straight tow, drift, incidence, rotating arm about a pivot: all steady in body axes).
   /// Boundary condition ∂φ/∂n = n·V_B; `velocity` holds the fluid velocity relative to the
   /// body, ∇φ − V_B, and `cp` is (p − p∞)/(½ρ|V|²) with p − p∞ = ρ (V_B·∇φ − ½|∇φ|²).
-  FlowSolution steadyMotion(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
-                            const Eigen::Vector3d& origin) const;
+  ///
+  /// `normals` (one per panel, optional) replaces the panel normals in the boundary condition:
+  /// the linearised treatment of a deflected control surface, whose panels stay where they
+  /// are while their normals turn with the surface (a transpiration condition; the error is
+  /// second order in the deflection, and one factorisation serves every deflection).
+  FlowSolution steadyMotion(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega, const Eigen::Vector3d& origin,
+                            const std::vector<Eigen::Vector3d>* normals = nullptr) const;
 
-  /// Force and moment about `origin` from a steadyMotion solution [N, N m].
+  /// Force and moment about `origin` from a steadyMotion solution [N, N m]; pass the same
+  /// `normals` as to steadyMotion so the pressure acts on the deflected surface.
   Eigen::Matrix<double, 6, 1> motionLoads(const FlowSolution& flow, const Eigen::Vector3d& V,
-                                          const Eigen::Vector3d& Omega, double rho,
-                                          const Eigen::Vector3d& origin) const;
+                                          const Eigen::Vector3d& Omega, double rho, const Eigen::Vector3d& origin,
+                                          const std::vector<Eigen::Vector3d>* normals = nullptr) const;
+
+  /// Outward unit normals of the solver's panels, and the mesh panel behind solver panel i.
+  std::vector<Eigen::Vector3d> normals() const;
+  int meshPanel(int i) const;
 
   /// Pressure force and moment about `origin` on the wetted panels: F = −∮ p n dS,
   /// p − p∞ = −ρ (V·∇φ + ½|∇φ|²) [N, N m].

@@ -1,0 +1,153 @@
+// The conforming appendage–hull junction and the appended-vehicle captive tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "manta/cfd/captive.hpp"
+#include "manta/cfd/mesh.hpp"
+#include "manta/cfd/panel_method.hpp"
+#include "test_support.hpp"
+
+using namespace manta::cfd;
+
+namespace {
+const CaptiveReference kRef{998.13, 1.0e-6, 4.261, 2.013};
+constexpr double kDeg = M_PI / 180;
+
+// Z'w of a vehicle from the potential flow alone at 2° incidence.
+double zw(const Vehicle& v, int panels) {
+  const PanelSolver s(buildMesh(v, MeshOptions::forPanelCount(v, panels)));
+  const double U = 3, a = 2 * kDeg, rho = kRef.rho, L = kRef.length;
+  const Eigen::Vector3d O(-kRef.originAftOfNose, 0, 0), V(U * std::cos(a), 0, U * std::sin(a));
+  const auto F = s.motionLoads(s.steadyMotion(V, Eigen::Vector3d::Zero(), O), V, Eigen::Vector3d::Zero(), rho, O);
+  return F[2] / (0.5 * rho * U * U * L * L) / std::sin(a);
+}
+}  // namespace
+
+// Every appendage root of the SUBOFF presets conforms: the hull is cut along the root and
+// shares its vertices, so hull and appendages make one watertight surface (every edge in
+// exactly two panels), no hull panel is left under a root, and the closed solids check out.
+TEST(Junction, AppendedHullsAreWatertight) {
+  for (const char* preset : {"AFF-2", "AFF-3", "AFF-8", "Roddy-1"}) {
+    const Vehicle v = suboffPreset(preset);
+    const SurfaceMesh m = buildMesh(v, MeshOptions::forPanelCount(v, 2000));
+    const MeshQuality q = checkMesh(m);
+    EXPECT_EQ(q.openEdges, 0) << preset;
+    EXPECT_LT(q.maxClosureError, 1e-12) << preset;
+    EXPECT_GT(q.minVolume, 0.0) << preset;
+    EXPECT_EQ(q.degeneratePanels, 0) << preset;
+    int covered = 0, caps = 0;
+    for (char c : m.covered) covered += c;
+    for (const auto& p : m.parts) caps += p.insideHull;
+    EXPECT_EQ(covered, 0) << preset;
+    EXPECT_EQ(caps, int(v.wings.size())) << preset;
+  }
+  // The old treatment (hull kept whole, panels under the roots dropped) is still available
+  // and leaves the wing roots open on the hull.
+  const Vehicle v = suboffPreset("AFF-3");
+  auto o = MeshOptions::forPanelCount(v, 2000);
+  o.conformingRoots = false;
+  const SurfaceMesh m = buildMesh(v, o);
+  int covered = 0;
+  for (char c : m.covered) covered += c;
+  EXPECT_GT(covered, 0);
+  EXPECT_GT(checkMesh(m).openEdges, 0);
+}
+
+// The cut hull keeps the displaced volume: the union volume equals the hull's plus the
+// appendages' outside it, whichever junction is used.
+TEST(Junction, VolumeIsTheUnionVolume) {
+  const Vehicle v = suboffPreset("AFF-8");
+  auto o = MeshOptions::forPanelCount(v, 3000);
+  const double conforming = meshHydrostatics(buildMesh(v, o)).volume;
+  o.conformingRoots = false;
+  const double legacy = meshHydrostatics(buildMesh(v, o)).volume;
+  EXPECT_TRUE(manta::test::relNear(conforming, legacy, 2e-3)) << conforming << " " << legacy;
+}
+
+// With the watertight junction the fin loads converge with the panel count (the old,
+// leaky junction gave -0.012, -0.022, -0.024 at 1.4k, 3k and 5.9k panels for AFF-3).
+TEST(Junction, CruciformTailLoadsConverge) {
+  const Vehicle v = suboffPreset("AFF-3");
+  const double z1 = zw(v, 1000), z2 = zw(v, 2000), z4 = zw(v, 4000);
+  EXPECT_LT(std::abs(z2 - z1), 0.04 * std::abs(z2)) << z1 << " " << z2;
+  EXPECT_LT(std::abs(z4 - z2), 0.03 * std::abs(z4)) << z2 << " " << z4;
+  EXPECT_LT(std::abs(z4 - z2), std::abs(z2 - z1)) << z1 << " " << z2 << " " << z4;  // converging
+  EXPECT_LT(z4, -0.009);  // the tail resists heave...
+  EXPECT_GT(z4, -0.013);  // ...with a slope a leaky junction would double
+}
+
+// SUBOFF AFF-8 through the captive-test interface: the principal load of every kind of test
+// changes by less than 3.5 % when the panel count doubles (1,700 -> 3,300 panels; the
+// changes from 3,300 to 6,700 panels are below 2 %, docs/panel_method.md), ±β and ±δ give
+// mirrored loads, and the linearised deflection stays within 6 % of re-meshing the surface.
+TEST(Junction, Aff8CaptiveTestsConvergeAndMirror) {
+  const Vehicle v = suboffPreset("AFF-8");
+  PanelCaptiveOptions coarse, fine;
+  coarse.mesh = MeshOptions::forPanelCount(v, 1500);
+  fine.mesh = MeshOptions::forPanelCount(v, 3000);
+  auto a = makePanelCaptiveSolver(v, coarse, kRef), b = makePanelCaptiveSolver(v, fine, kRef);
+  struct Case {
+    CaptiveCondition c;
+    std::vector<int> loads;
+  };
+  std::vector<Case> cases;
+  CaptiveCondition c{"drift", 3.0};
+  c.drift = 10 * kDeg;
+  cases.push_back({c, {1, 5}});
+  c = {"incidence", 3.0};
+  c.incidence = 10 * kDeg;
+  cases.push_back({c, {2, 4}});
+  c = {"rudder", 3.3436};
+  c.rudder = 10 * kDeg;
+  cases.push_back({c, {1, 5}});
+  c = {"stern_planes", 3.3436};
+  c.sternPlanes = 10 * kDeg;
+  cases.push_back({c, {2, 4}});
+  c = {"arm_yaw", 3.0};
+  c.armRadius = 10;
+  cases.push_back({c, {5}});
+  c = {"arm_pitch", 3.0};
+  c.armRadius = 10;
+  cases.push_back({c, {2, 4}});
+  for (const auto& k : cases) {
+    const auto ra = a->run(k.c), rb = b->run(k.c);
+    for (int i : k.loads)
+      EXPECT_LT(std::abs(ra.prime[i] - rb.prime[i]), 0.035 * std::abs(rb.prime[i]))
+          << k.c.test << " load " << i << ": " << ra.prime[i] << " vs " << rb.prime[i];
+  }
+  CaptiveCondition p{"drift", 3.0}, m{"drift", 3.0};
+  p.drift = 6 * kDeg;
+  m.drift = -p.drift;
+  const auto rp = a->run(p), rm = a->run(m);
+  EXPECT_NEAR(rp.prime[1], -rm.prime[1], 1e-9 * std::abs(rp.prime[1]));
+  EXPECT_NEAR(rp.prime[5], -rm.prime[5], 1e-9 * std::abs(rp.prime[5]));
+  EXPECT_NEAR(rp.prime[2], rm.prime[2], 1e-9 * std::abs(rp.prime[2]));  // the sail's vertical force is even in β
+  CaptiveCondition rudder{"rudder", 3.3436}, back{"rudder", 3.3436};
+  rudder.rudder = 10 * kDeg;
+  back.rudder = -rudder.rudder;
+  const auto r1 = a->run(rudder), r2 = a->run(back);
+  EXPECT_NEAR(r1.prime[1], -r2.prime[1], 1e-9 * std::abs(r1.prime[1]));
+  EXPECT_GT(r1.prime[1], 0.0);  // trailing edge to port pushes the stern to starboard
+  EXPECT_LT(r1.prime[5], 0.0);  // and turns the bow to port
+  PanelCaptiveOptions geometry = coarse;
+  geometry.deflection = DeflectionModel::Geometry;
+  const auto g = makePanelCaptiveSolver(v, geometry, kRef)->run(rudder);
+  EXPECT_TRUE(manta::test::relNear(r1.prime[1], g.prime[1], 0.06)) << r1.prime[1] << " vs " << g.prime[1];
+  EXPECT_TRUE(manta::test::relNear(r1.prime[5], g.prime[5], 0.06)) << r1.prime[5] << " vs " << g.prime[5];
+}
+
+// Added mass of an appended vehicle is the non-circulatory one: symmetric, positive definite.
+TEST(Junction, AddedMassIsSymmetricWithLiftingSurfaces) {
+  const Vehicle v = suboffPreset("AFF-8");
+  PanelCaptiveOptions o;
+  o.mesh = MeshOptions::forPanelCount(v, 1500);
+  const auto M = makePanelCaptiveSolver(v, o, kRef)->addedMass();
+  ASSERT_TRUE(M.has_value());
+  EXPECT_LT((*M - M->transpose()).norm(), 2e-3 * M->norm());
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+  const Matrix6 sym = 0.5 * (*M + M->transpose());
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6>(sym).eigenvalues().minCoeff(), 0.0);
+  // The sail adds sway added mass: m_vv > m_ww.
+  EXPECT_GT((*M)(1, 1), 1.02 * (*M)(2, 2));
+}
