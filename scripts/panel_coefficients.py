@@ -12,7 +12,7 @@ suboff_aff8.toml uses Roddy's L_BP = 4.261 m and origin 2.013 m aft of the nose)
   Z'w, M'w   incidence tests, the same with w' = sin(alpha)
   Y'r, N'r   rotating arm in yaw, Y' = Y'r r' + Y'r|r| r'^2 through the origin, r' = L/R
   Z'q, M'q   rotating arm in pitch, the same with q' = L/R
-  Y'dr, N'dr rudder tests |delta| <= 5 deg;  Z'ds, M'ds stern-plane tests |delta| <= 5 deg
+  Y'dr, N'dr rudder tests, Y' = Y'dr d + Y'dr|dr| d|d| over -10..10 deg; Z'ds, M'ds the same
 Added masses: X'udot = -m_uu / (rho/2 L^3) etc. from added_mass.json. Standard library only.
 """
 
@@ -90,14 +90,16 @@ def main():
     x = [a.length / float(r["arm_radius_m"]) for r in p]
     out["Zq"] = linear_quadratic(x, [float(r["Zp"]) for r in p])
     out["Mq"] = linear_quadratic(x, [float(r["Mp"]) for r in p])
-    rd = sel("rudder", lambda r: abs(float(r["rudder_deg"])) <= 5.01)
+    # Controls: Y' = Y'dr dr + Y'dr|dr| dr|dr| over -10..10 deg (the appendage cross-flow is odd
+    # and quadratic in the deflection, as the hull's is in drift).
+    rd = sel("rudder", lambda r: True)
     x = [float(r["rudder_deg"]) * deg for r in rd]
-    out["Ydr"] = slope(x, [float(r["Yp"]) for r in rd])
-    out["Ndr"] = slope(x, [float(r["Np"]) for r in rd])
-    sp = sel("stern_planes", lambda r: abs(float(r["stern_planes_deg"])) <= 5.01)
+    out["Ydr"] = odd_quadratic(x, [float(r["Yp"]) for r in rd])
+    out["Ndr"] = odd_quadratic(x, [float(r["Np"]) for r in rd])
+    sp = sel("stern_planes", lambda r: True)
     x = [float(r["stern_planes_deg"]) * deg for r in sp]
-    out["Zds"] = slope(x, [float(r["Zp"]) for r in sp])
-    out["Mds"] = slope(x, [float(r["Mp"]) for r in sp])
+    out["Zds"] = odd_quadratic(x, [float(r["Zp"]) for r in sp])
+    out["Mds"] = odd_quadratic(x, [float(r["Mp"]) for r in sp])
     if a.added_mass:
         P = json.load(open(a.added_mass))["prime"]
         for key, (i_, j_) in {"Xudot": "uu", "Yvdot": "vv", "Zwdot": "ww", "Mqdot": "qq", "Nrdot": "rr",

@@ -65,6 +65,10 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     }
     // Hull viscous cross-flow (the source of the nonlinear v|v|, w|w|, r|r|, q|q| terms).
     if (options_.hullCrossFlow) r.loads += hullCrossFlowLoads(*entry.vehicle.hull, V, Omega, origin, ref_.rho);
+    // Nonlinear appendage lift (cross-flow concept), on the surfaces at this run's deflections.
+    if (options_.appendageCrossFlow)
+      r.loads +=
+          appendageCrossFlowLoads(deflect(vehicle_, c.rudder, c.sternPlanes, c.bowPlanes), V, Omega, origin, ref_.rho);
     const double q = 0.5 * ref_.rho * c.speed * c.speed, L = ref_.length;
     r.prime.head<3>() = r.loads.head<3>() / (q * L * L);
     r.prime.tail<3>() = r.loads.tail<3>() / (q * L * L * L);

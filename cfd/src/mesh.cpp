@@ -76,6 +76,13 @@ void flip(SurfaceMesh& m, int first, int count) {
   for (int i = first; i < first + count; ++i) std::swap(m.panels[i][1], m.panels[i][3]);
 }
 
+// Roll angle of hull vertex column j of C. A column lies on each principal meridian (C a
+// multiple of 4), so the mesh keeps the symmetry of a cruciform tail, and the wake of an
+// appendage on a meridian leaves along a line of hull vertices, half a panel from the nearest
+// collocation points (a panel centred on the meridian would put its collocation point right
+// under the wake's root edge).
+double hullColumnAngle(int j, int C) { return 2 * M_PI * j / C; }
+
 std::vector<double> cosineSpacing(int n) {
   std::vector<double> t(n + 1);
   for (int i = 0; i <= n; ++i) t[i] = 0.5 * (1 - std::cos(M_PI * i / n));
@@ -102,7 +109,7 @@ struct RootJunction {
 // Returns false when the footprint would take most of the ring.
 bool footprintColumns(int C, double phiF, double thetaMax, int& colMinus, int& colPlus) {
   const double dphi = 2 * M_PI / C;
-  auto offset = [&](int j) { return std::remainder(2 * M_PI * (j + 0.5) / C - phiF, 2 * M_PI); };
+  auto offset = [&](int j) { return std::remainder(hullColumnAngle(j, C) - phiF, 2 * M_PI); };
   // Column with the smallest positive offset.
   int j0 = 0;
   double best = 1e9;
@@ -249,9 +256,7 @@ void addHull(SurfaceMesh& m, const HullProfile& hull, const MeshOptions& o, std:
       continue;
     }
     for (int j = 0; j < C; ++j) {
-      // Half-panel offset: with C a multiple of 4 a panel is centred on each of the four
-      // principal meridians, where cruciform appendages sit, so the mesh keeps their symmetry.
-      const double phi = 2 * M_PI * (j + 0.5) / C;
+      const double phi = hullColumnAngle(j, C);
       m.vertices.emplace_back(-s, k * r * std::sin(phi), -k * r * std::cos(phi));
       ring[i].push_back(int(m.vertices.size()) - 1);
     }

@@ -96,4 +96,29 @@ Eigen::Matrix<double, 6, 1> hullCrossFlowLoads(const HullProfile& hull, const Ei
   return F;
 }
 
+Eigen::Matrix<double, 6, 1> appendageCrossFlowLoads(const Vehicle& v, const Eigen::Vector3d& V,
+                                                    const Eigen::Vector3d& Omega, const Eigen::Vector3d& origin,
+                                                    double rho, double Cdc) {
+  Eigen::Matrix<double, 6, 1> F = Eigen::Matrix<double, 6, 1>::Zero();
+  constexpr int nc = 12, ns = 12;  // mean-surface elements along the chord and the span
+  for (const auto& w : v.wings) {
+    for (int i = 0; i < nc; ++i)
+      for (int j = 0; j < ns; ++j) {
+        const Eigen::Vector3d a = wingPoint(w, *v.hull, double(i) / nc, double(j) / ns, 0),
+                              b = wingPoint(w, *v.hull, double(i + 1) / nc, double(j) / ns, 0),
+                              c = wingPoint(w, *v.hull, double(i + 1) / nc, double(j + 1) / ns, 0),
+                              d = wingPoint(w, *v.hull, double(i) / nc, double(j + 1) / ns, 0);
+        const Eigen::Vector3d dA = 0.5 * (c - a).cross(d - b);  // vector area (either side)
+        const double area = dA.norm();
+        if (area < 1e-14) continue;
+        const Eigen::Vector3d n = dA / area, x = 0.25 * (a + b + c + d), r = x - origin;
+        const double vn = (V + Omega.cross(r)).dot(n);
+        const Eigen::Vector3d dF = -0.5 * rho * Cdc * vn * std::abs(vn) * area * n;  // opposes the normal motion
+        F.head<3>() += dF;
+        F.tail<3>() += r.cross(dF);
+      }
+  }
+  return F;
+}
+
 }  // namespace manta::cfd

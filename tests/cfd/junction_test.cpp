@@ -73,7 +73,7 @@ TEST(Junction, CruciformTailLoadsConverge) {
   EXPECT_LT(std::abs(z2 - z1), 0.04 * std::abs(z2)) << z1 << " " << z2;
   EXPECT_LT(std::abs(z4 - z2), 0.03 * std::abs(z4)) << z2 << " " << z4;
   EXPECT_LT(std::abs(z4 - z2), std::abs(z2 - z1)) << z1 << " " << z2 << " " << z4;  // converging
-  EXPECT_LT(z4, -0.009);  // the tail resists heave...
+  EXPECT_LT(z4, -0.009);                                                            // the tail resists heave...
   EXPECT_GT(z4, -0.013);  // ...with a slope a leaky junction would double
 }
 

@@ -70,3 +70,42 @@ TEST(Viscous, HullCrossFlowInDrift) {
                                     Eigen::Vector3d(-2.013, 0, 0), rho);
   EXPECT_LT(Y[5], 0.0);
 }
+
+// Appendage cross-flow: a rectangular fin on a cylindrical mid-body, in pure sway, carries
+// the normal drag of its planform, −½ρ C_Dc v|v| S; a fin in the flow's plane carries none;
+// a deflected fin at zero drift feels its own turned normal.
+TEST(Viscous, AppendageCrossFlowIsThePlanformNormalDrag) {
+  Vehicle v;
+  v.name = "fin test";
+  v.hull = offsetsHull({0, 1, 9, 10}, {0.0, 0.5, 0.5, 0.0});
+  Wing fin;
+  fin.name = "rudder";
+  fin.rootChord = fin.tipChord = 0.4;
+  fin.rootRadius = 0;
+  fin.span = 1.5;
+  fin.rootLeadingEdge = 4.8;
+  fin.rollAngle = 0;  // on top: its normal is ±y
+  fin.section = sectionFromName("naca0012");
+  fin.control = ControlKind::Rudder;
+  v.wings = {fin};
+  const double rho = 1000, sway = 0.5;
+  // Planform outside the hull: 0.4 m chord from the root (r0 = sqrt(0.25 − t²) ≈ 0.5) to r = 1.5.
+  double S = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double xi = (i + 0.5) / 2000, t = fin.section.halfThickness(xi, 0.4);
+    S += 0.4 / 2000 * (1.5 - std::sqrt(0.25 - t * t));
+  }
+  const auto F =
+      appendageCrossFlowLoads(v, Eigen::Vector3d(0, sway, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d(-5, 0, 0), rho);
+  EXPECT_TRUE(manta::test::relNear(F[1], -0.5 * rho * kSquarePlateNormalDrag * sway * sway * S, 2e-3)) << F[1];
+  EXPECT_NEAR(F[2], 0.0, 1e-9);
+  EXPECT_LT(F[3], 0.0);  // the force acts above the axis: K = −z Y < 0 for Y < 0 at z < 0
+  const auto G =
+      appendageCrossFlowLoads(v, Eigen::Vector3d(3, 0, 0.4), Eigen::Vector3d::Zero(), Eigen::Vector3d(-5, 0, 0), rho);
+  EXPECT_NEAR(G.norm(), 0.0, 1e-9);  // heave and surge are in the fin's plane
+  v.wings[0].deflection = 0.1;       // trailing edge to port: the flow pushes the fin to starboard
+  const auto D =
+      appendageCrossFlowLoads(v, Eigen::Vector3d(3, 0, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d(-5, 0, 0), rho);
+  EXPECT_TRUE(manta::test::relNear(D[1], 0.5 * rho * kSquarePlateNormalDrag * std::pow(3 * std::sin(0.1), 2) * S, 2e-2))
+      << D[1];
+}

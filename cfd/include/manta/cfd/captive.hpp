@@ -81,8 +81,9 @@ enum class DeflectionModel {
 struct PanelCaptiveOptions {
   MeshOptions mesh;
   DeflectionModel deflection = DeflectionModel::Linearised;
-  bool friction = true;       ///< skin friction and form drag (ITTC-1957, Hoerner form factors)
-  bool hullCrossFlow = true;  ///< hull viscous cross-flow strips (Hoerner C_dc, Allen & Perkins η)
+  bool friction = true;            ///< skin friction and form drag (ITTC-1957, Hoerner form factors)
+  bool hullCrossFlow = true;       ///< hull viscous cross-flow strips (Hoerner C_dc, Allen & Perkins η)
+  bool appendageCrossFlow = true;  ///< nonlinear appendage normal force (cross-flow concept, plate C_Dc)
   void validate() const { mesh.validate(); }
 };
 

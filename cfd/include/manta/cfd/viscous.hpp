@@ -49,4 +49,17 @@ Eigen::Matrix<double, 6, 1> hullCrossFlowLoads(const HullProfile& hull, const Ei
                                                const Eigen::Vector3d& Omega, const Eigen::Vector3d& origin, double rho,
                                                int strips = 200);
 
+/// C_D of a square flat plate normal to the flow, 1.18 (Hoerner 1965, Fluid-Dynamic Drag, ch. 3).
+inline constexpr double kSquarePlateNormalDrag = 1.18;
+
+/// Nonlinear normal force of the low-aspect-ratio appendages by the cross-flow concept
+/// (Flax & Lawrence 1951; Hoerner & Borst 1985, Fluid-Dynamic Lift): the attached-flow
+/// lift (the panel method's) plus the drag of the planform in the flow normal to it. Each
+/// element of the (deflected) mean surface, at body-point velocity V_B = V + Ω × x, carries
+/// −½ρ C_Dc (V_B·n)|V_B·n| dA along its normal n, with C_Dc = kSquarePlateNormalDrag. The
+/// ring wing is not included. Loads about `origin` in body axes [N, N m]. Stall is not modelled.
+Eigen::Matrix<double, 6, 1> appendageCrossFlowLoads(const Vehicle& vehicle, const Eigen::Vector3d& V,
+                                                    const Eigen::Vector3d& Omega, const Eigen::Vector3d& origin,
+                                                    double rho, double Cdc = kSquarePlateNormalDrag);
+
 }  // namespace manta::cfd
