@@ -32,9 +32,11 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(Ceres 2.1 REQUIRED)  # coefficient fits (with SuiteSparse for large joint fits)
 find_package(OpenMP REQUIRED)  # parallel influence-matrix assembly and Eigen's blocked LU
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)  # the coefficient database
 
 # SUNDIALS: link the shared CVODE libraries directly (Debian's CMake package config
 # references Fortran modules and static archives that may not be installed).

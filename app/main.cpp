@@ -6,12 +6,17 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "case_file.hpp"
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/conversions.hpp"
+#include "manta/coefficients/database.hpp"
+#include "manta/coefficients/extraction.hpp"
 #include "manta/maneuvers/report.hpp"
 
 namespace fs = std::filesystem;
@@ -239,6 +244,26 @@ int main(int argc, char** argv) {
   conv->add_option("--origin", convOrigin, "new moment origin, distance aft of the nose [m]");
   conv->add_option("--out", convOut, "output JSON file")->required();
 
+  std::string cmpSet, cmpRef;
+  auto* cmp = app.add_subcommand("compare", "two coefficient sets side by side, on the first one's length and origin");
+  cmp->add_option("SET", cmpSet, "coefficient-set JSON file")->required()->check(CLI::ExistingFile);
+  cmp->add_option("REFERENCE", cmpRef, "coefficient-set JSON file to compare with")
+      ->required()
+      ->check(CLI::ExistingFile);
+
+  std::string fitCsv, fitReference, fitJson;
+  double fitLength = 0;
+  bool fitRobust = false;
+  auto* fit = app.add_subcommand("fit", "fit coefficients (Ceres, with standard errors) to a captive-test force table");
+  fit->add_option("FORCES", fitCsv, "captive-test CSV (manta captive's captive.csv, or measured data in its columns)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  fit->add_option("--length", fitLength, "reference length L of the table's prime system [m]")->required();
+  fit->add_option("--reference", fitReference, "coefficient set to compare with (converted to --length)")
+      ->check(CLI::ExistingFile);
+  fit->add_flag("--robust", fitRobust, "Huber loss (for noisy data: OpenFOAM runs, tank data)");
+  fit->add_option("--json", fitJson, "write the fitted coefficients (JSON)");
+
   std::string geoFile, geoStl, geoSvg, geoJson, geoSections;
   int geoPanels = 0, geoStrips = 40;
   bool geoBinary = false;
@@ -254,7 +279,7 @@ int main(int argc, char** argv) {
 
   std::string capFile, capOut;
   int capPanels = 0;
-  std::string capDeflection = "linearised";
+  std::string capDeflection = "linearised", capDb;
   auto* cap = app.add_subcommand("captive", "virtual captive tests (seed matrix) with the embedded panel solver");
   cap->add_option("VEHICLE", capFile, "vehicle TOML file")->required()->check(CLI::ExistingFile);
   cap->add_option("--panels", capPanels, "target panel count (default: the file's [mesh])");
@@ -262,6 +287,7 @@ int main(int argc, char** argv) {
   cap->add_option("--deflection", capDeflection,
                   "control deflections: linearised (turned normals, one matrix) or geometry (re-meshed)")
       ->check(CLI::IsMember({"linearised", "geometry"}));
+  cap->add_option("--db", capDb, "coefficient database (SQLite): runs stored as they finish, finished runs reused");
 
   CLI11_PARSE(app, argc, argv);
 
@@ -305,8 +331,29 @@ int main(int argc, char** argv) {
       const auto matrix = cfd::seedMatrix();
       std::cout << fmt::format("{}: {} captive tests, L = {} m, origin {} m aft of the nose\n", vf.vehicle.name,
                                matrix.size(), vf.reference.length, vf.reference.originAftOfNose);
+      std::unique_ptr<co::Database> db;
+      cfd::CaptiveStore store;
+      if (!capDb.empty()) {
+        // The campaign: this vehicle file's geometry and reference, this mesh, this solver setting.
+        std::ifstream vin(capFile);
+        const std::string vehicleText((std::istreambuf_iterator<char>(vin)), std::istreambuf_iterator<char>());
+        const auto& m = opt.mesh;
+        const std::string settings = fmt::format(
+            "panel; mesh {} {} {} {} conforming={}; deflection={}; friction={} hull_crossflow={} "
+            "appendage_crossflow={}; rho={} nu={} L={} origin={}",
+            m.hullAxial, m.hullCircumferential, m.wingChordwise, m.wingSpanwise, m.conformingRoots, capDeflection,
+            opt.friction, opt.hullCrossFlow, opt.appendageCrossFlow, vf.reference.rho, vf.reference.nu,
+            vf.reference.length, vf.reference.originAftOfNose);
+        db = std::make_unique<co::Database>(capDb);
+        store = {db.get(), db->campaign(vf.vehicle.name, co::fingerprint(vehicleText), "panel", settings)};
+      }
+      int served = 0;
       const auto results =
-          cfd::runMatrix(*solver, matrix, vf.reference, capOut.empty() ? fs::path() : fs::path(capOut) / "captive.csv");
+          cfd::runMatrix(*solver, matrix, vf.reference, capOut.empty() ? fs::path() : fs::path(capOut) / "captive.csv",
+                         store, &served);
+      if (db)
+        std::cout << fmt::format("database {}: campaign {}, {} runs served from the database, {} computed\n", capDb,
+                                 store.campaign, served, int(results.size()) - served);
       std::cout << cfd::captiveCsvHeader();
       for (const auto& r : results) std::cout << cfd::captiveCsvRow(r);
       if (!results.empty() && !results.front().notes.empty()) std::cout << "note: " << results.front().notes << "\n";
@@ -335,6 +382,70 @@ int main(int argc, char** argv) {
       }
       std::cout << fmt::format("{} runs in {:.2f} s wall\n", results.size(),
                                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      return 0;
+    }
+    if (*cmp) {
+      const co::CoefficientSet a = co::readCoefficientSet(cmpSet);
+      co::CoefficientSet b = co::readCoefficientSet(cmpRef);
+      // Same system first: the reference moves to the set's origin, then to its length.
+      if (std::abs(b.reference.originAftOfNose - a.reference.originAftOfNose) > 1e-9)
+        b = co::withOrigin(b, a.reference.originAftOfNose);
+      if (std::abs(b.reference.length - a.reference.length) > 1e-9)
+        b = co::withReferenceLength(b, a.reference.length, a.reference.lengthName);
+      std::cout << fmt::format("{} against {}, both on L = {} m ({}), origin {} m aft of the nose\n", cmpSet, cmpRef,
+                               a.reference.length, a.reference.lengthName, a.reference.originAftOfNose);
+      std::cout << fmt::format("{:>10} {:>13} {:>13} {:>10}\n", "coef", "set", "reference", "diff");
+      for (const auto& [key, c] : a.coefficients) {
+        if (!b.has(key)) continue;
+        const double r = b.coefficients.at(key).value;
+        const std::string diff = r != 0 ? fmt::format("{:+.1f} %", 100 * (c.value - r) / std::abs(r)) : "-";
+        std::cout << fmt::format("{:>10} {:>13.6g} {:>13.6g} {:>10}\n", key, c.value, r, diff);
+      }
+      std::cout << "diff = (set - reference) / |reference|\n";
+      return 0;
+    }
+    if (*fit) {
+      co::ExtractionOptions o;
+      o.length = fitLength;
+      if (fitRobust) {
+        o.fit.loss = co::FitOptions::Loss::Huber;
+        o.fit.lossScale = 1e-4;  // prime forces: residuals above 1e-4 count linearly
+      }
+      const auto table = co::readForceTable(fitCsv);
+      const auto fitted = co::extractCoefficients(table, o);
+      std::optional<co::CoefficientSet> ref;
+      if (!fitReference.empty()) {
+        ref = co::readCoefficientSet(fitReference);
+        if (std::abs(ref->reference.length - fitLength) > 1e-9) ref = co::withReferenceLength(*ref, fitLength, "L");
+      }
+      std::cout << fmt::format("{}: {} runs, L = {} m; fits by Ceres ({} loss)\n", fitCsv, table.rows.size(), fitLength,
+                               fitRobust ? "Huber" : "squared");
+      std::cout << fmt::format("{:>9} {:>12} {:>10} {:>8} {:>4}  {:>20}  {:>11} {:>8}\n", "coef", "value", "std err",
+                               "R2", "n", "range", "reference", "diff");
+      nlohmann::json j = nlohmann::json::array();
+      for (const auto& c : fitted) {
+        std::string refText = "-", diff = "-";
+        if (ref && ref->has(c.name)) {
+          const double rv = ref->coefficients.at(c.name).value;
+          refText = fmt::format("{:.6f}", rv);
+          if (rv != 0) diff = fmt::format("{:+.0f} %", 100 * (std::abs(c.value) - std::abs(rv)) / std::abs(rv));
+        }
+        std::cout << fmt::format("{:>9} {:>12.6f} {:>10.2e} {:>8.5f} {:>4}  [{:>8.4f}, {:>8.4f}]  {:>11} {:>8}\n",
+                                 c.name, c.value, c.standardError, c.rSquared, c.points, c.rangeMin, c.rangeMax,
+                                 refText, diff);
+        j.push_back({{"name", c.name},
+                     {"value", c.value},
+                     {"stderr", c.standardError},
+                     {"r_squared", c.rSquared},
+                     {"points", c.points},
+                     {"range", {c.rangeMin, c.rangeMax}},
+                     {"model", c.model}});
+      }
+      if (ref) std::cout << "diff: |manta| relative to |reference|, both on L = " << fitLength << " m\n";
+      if (!fitJson.empty()) {
+        nlohmann::json doc{{"source", fitCsv}, {"length_m", fitLength}, {"coefficients", j}};
+        co::writeFileAtomic(fitJson, doc.dump(2) + "\n");
+      }
       return 0;
     }
     if (*geo) return runGeometry(geoFile, geoPanels, geoStl, geoBinary, geoSvg, geoJson, geoSections, geoStrips);

@@ -1,7 +1,12 @@
 add_library(manta_coefficients
   src/terms.cpp
   src/coefficient_set.cpp
-  src/conversions.cpp)
+  src/conversions.cpp
+  src/fit.cpp
+  src/extraction.cpp
+  src/database.cpp)
 target_include_directories(manta_coefficients PUBLIC include)
 # toml++ is public: toml_table.hpp (strict TOML input) is used by cfd and the CLI.
-target_link_libraries(manta_coefficients PUBLIC PkgConfig::TOMLPP PRIVATE nlohmann_json::nlohmann_json)
+# Eigen is public (fit.hpp); Ceres (with SuiteSparse) is an implementation detail of the fits.
+target_link_libraries(manta_coefficients PUBLIC PkgConfig::TOMLPP Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json
+  Ceres::ceres PkgConfig::SQLITE3)

@@ -7,7 +7,7 @@ build="${1:-$here/build}"
 shift || true
 
 packages=(build-essential cmake pkg-config libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev
-          libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev)
+          libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libsqlite3-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -11,10 +11,11 @@ function(manta_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-manta_test(coefficients_test coefficients/terms_test.cpp coefficients/coefficient_set_test.cpp
+manta_test(coefficients_test coefficients/terms_test.cpp coefficients/coefficient_set_test.cpp coefficients/fit_test.cpp coefficients/extraction_test.cpp coefficients/database_test.cpp
   coefficients/conversions_test.cpp)
 manta_test(cfd_test cfd/geometry_test.cpp cfd/panel_method_test.cpp cfd/lifting_test.cpp cfd/viscous_test.cpp cfd/captive_test.cpp cfd/junction_test.cpp)
 manta_test(eom_test eom/rigid_body_test.cpp eom/hydrostatics_test.cpp eom/vehicle_model_test.cpp)
+target_link_libraries(coefficients_test PRIVATE PkgConfig::SQLITE3)  # the database test edits a file directly
 manta_test(maneuvers_test maneuvers/stability_test.cpp maneuvers/turning_circle_test.cpp
   maneuvers/zigzag_spiral_test.cpp)
 
@@ -50,4 +51,19 @@ endif()
 
 # The captive-test batch from the command line (bare hull, coarse mesh: seconds).
 add_test(NAME cli_captive_aff1 COMMAND sh -c "rm -rf captive_aff1 && printf '[vehicle]\\npreset = \"AFF-1\"\\n[mesh]\\naxial = 40\\ncircumferential = 16\\n' > aff1.toml && $<TARGET_FILE:manta> captive aff1.toml --out captive_aff1 > /dev/null && test $(wc -l < captive_aff1/captive.csv) -eq 55"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Coefficient fits from the command line: the committed panel-solver table, and a bad table.
+add_test(NAME cli_fit_aff8 COMMAND sh -c "$<TARGET_FILE:manta> fit ${PROJECT_SOURCE_DIR}/data/results/suboff_aff8_panel/captive.csv --length 4.261 --reference ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json | grep -q ' Ndr '")
+add_test(NAME cli_fit_bad_table COMMAND sh -c "printf 'test,speed_m_s\\ndrift,3\\n' > bad_forces.csv && ! $<TARGET_FILE:manta> fit bad_forces.csv --length 4.261 2> fit.err; grep -q 'bad_forces.csv: drift_deg: column missing' fit.err"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# A batch killed with SIGKILL mid-matrix resumes: nothing finished is lost or recomputed twice,
+# and a third run is served wholly from the database.
+add_test(NAME cli_captive_resume_after_kill COMMAND sh -c "rm -f resume.db resume.db-wal resume.db-shm && printf '[vehicle]\\npreset = \"AFF-1\"\\n[mesh]\\naxial = 60\\ncircumferential = 24\\n' > resume.toml && ($<TARGET_FILE:manta> captive resume.toml --db resume.db > /dev/null 2>&1 & pid=$! ; sleep 0.3 ; kill -9 $pid ; wait $pid) ; $<TARGET_FILE:manta> captive resume.toml --db resume.db 2>/dev/null | grep -q 'campaign 1,' && $<TARGET_FILE:manta> captive resume.toml --db resume.db 2>/dev/null | grep -q '54 runs served from the database, 0 computed'"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# manta compare puts both sets on one length and origin: a set against itself moved to L_OA
+# and another origin agrees to the last digit.
+add_test(NAME cli_compare_round_trip COMMAND sh -c "$<TARGET_FILE:manta> convert ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json --length 4.356 --length-name L_OA --out moved.json > /dev/null && $<TARGET_FILE:manta> compare ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json moved.json | grep -E '^ +Nv ' | grep -q '[+-]0.0 %'"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <tuple>
 
 #include "manta/cfd/panel_method.hpp"
+#include "manta/coefficients/coefficient_set.hpp"
 #include "manta/cfd/viscous.hpp"
 
 namespace manta::cfd {
@@ -186,6 +188,19 @@ std::vector<CaptiveCondition> seedMatrix() {
   return m;
 }
 
+coefficients::ForceTable toForceTable(const std::vector<CaptiveResult>& results, const std::string& source) {
+  coefficients::ForceTable t;
+  t.source = source;
+  for (const auto& r : results) {
+    const auto& c = r.condition;
+    coefficients::ForceRow row{c.test,      c.speed,  c.drift,       c.incidence,
+                               c.armRadius, c.rudder, c.sternPlanes, c.bowPlanes};
+    for (int k = 0; k < 6; ++k) row.prime[k] = r.prime[k];
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
 std::string captiveCsvHeader() {
   return "test,speed_m_s,drift_deg,incidence_deg,arm_radius_m,rudder_deg,stern_planes_deg,bow_planes_deg,"
          "X_N,Y_N,Z_N,K_Nm,M_Nm,N_Nm,Xp,Yp,Zp,Kp,Mp,Np,panels,wall_time_s,solver\n";
@@ -202,25 +217,62 @@ std::string captiveCsvRow(const CaptiveResult& r) {
   return s;
 }
 
+namespace {
+coefficients::ForceRow conditionRow(const CaptiveCondition& c) {
+  return {c.test, c.speed, c.drift, c.incidence, c.armRadius, c.rudder, c.sternPlanes, c.bowPlanes};
+}
+}  // namespace
+
 std::vector<CaptiveResult> runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
-                                     const CaptiveReference& /*reference*/, const std::filesystem::path& csv) {
+                                     const CaptiveReference& /*reference*/, const std::filesystem::path& csv,
+                                     const CaptiveStore& store, int* served) {
   std::ofstream out;
-  if (!csv.empty()) {
+  if (!csv.empty() && !store.database) {
     const bool fresh = !std::filesystem::exists(csv) || std::filesystem::file_size(csv) == 0;
     if (!csv.parent_path().empty()) std::filesystem::create_directories(csv.parent_path());
     out.open(csv, std::ios::app);
     if (!out) throw std::runtime_error(csv.string() + ": cannot open for writing");
     if (fresh) out << captiveCsvHeader() << std::flush;
   }
+  if (served) *served = 0;
   std::vector<CaptiveResult> results;
   for (std::size_t i = 0; i < matrix.size(); ++i) {
-    results.push_back(solver.run(matrix[i]));
+    const auto& c = matrix[i];
+    std::optional<coefficients::StoredRun> stored;
+    if (store.database) stored = store.database->findRun(store.campaign, conditionRow(c));
+    if (stored) {
+      CaptiveResult r;
+      r.condition = c;
+      for (int k = 0; k < 6; ++k) r.loads[k] = stored->loads[k], r.prime[k] = stored->row.prime[k];
+      r.panels = stored->panels;
+      r.wallTime = stored->wallTime;
+      r.solver = solver.name();
+      r.notes = stored->notes;
+      results.push_back(r);
+      if (served) ++*served;
+    } else {
+      results.push_back(solver.run(c));
+      if (store.database) {
+        coefficients::StoredRun s;
+        s.row = conditionRow(c);
+        for (int k = 0; k < 6; ++k) s.loads[k] = results.back().loads[k], s.row.prime[k] = results.back().prime[k];
+        s.panels = results.back().panels;
+        s.wallTime = results.back().wallTime;
+        s.notes = results.back().notes;
+        store.database->insertRun(store.campaign, s);  // committed before the next run starts
+      }
+    }
     if (out) out << captiveCsvRow(results.back()) << std::flush;  // written as it goes
-    std::cerr << fmt::format("\r  captive test {}/{} ({}) {:.2f} s", i + 1, matrix.size(), matrix[i].test,
-                             results.back().wallTime)
+    std::cerr << fmt::format("\r  captive test {}/{} ({}) {:.2f} s{}", i + 1, matrix.size(), c.test,
+                             results.back().wallTime, stored ? " (from the database)" : "")
               << std::flush;
   }
   if (!matrix.empty()) std::cerr << "\n";
+  if (store.database && !csv.empty()) {
+    std::string text = captiveCsvHeader();
+    for (const auto& r : results) text += captiveCsvRow(r);
+    coefficients::writeFileAtomic(csv, text);
+  }
   return results;
 }
 

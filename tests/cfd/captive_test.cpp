@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "manta/cfd/panel_method.hpp"
@@ -49,6 +50,85 @@ TEST(Captive, BareHullSymmetryArmLimitAndMunk) {
   const double q3 = 0.5 * kRef.rho * std::pow(kRef.length, 3);
   const double Nv = rp.prime[5] / (std::cos(p.drift) * -std::sin(p.drift));  // N' = N'v u' v'
   EXPECT_TRUE(manta::test::relNear(Nv, (MA(0, 0) - MA(1, 1)) / q3, 0.01)) << Nv;
+}
+
+// The whole chain on the bare hull: the drift sweep's forces, fitted by Ceres, give N'v equal
+// to the Munk moment of the panel added masses (1 %) and no linear side force (potential flow
+// gives none; the cross-flow drag is quadratic).
+TEST(Captive, FittedBareHullCoefficientsAreMunkAndCrossFlow) {
+  const Vehicle v = suboffPreset("AFF-1");
+  auto solver = makePanelCaptiveSolver(v, kMesh, kRef);
+  std::vector<CaptiveCondition> sweep;
+  for (int d = -14; d <= 14; d += 2) {
+    CaptiveCondition c{"drift", 3.0};
+    c.drift = d * M_PI / 180;
+    sweep.push_back(c);
+  }
+  const auto results = runMatrix(*solver, sweep, kRef, "");
+  manta::coefficients::ExtractionOptions o;
+  o.length = kRef.length;
+  const auto fitted = manta::coefficients::extractCoefficients(toForceTable(results, "AFF-1 drift"), o);
+  const auto MA = *solver->addedMass();
+  const double q3 = 0.5 * kRef.rho * std::pow(kRef.length, 3);
+  double Nv = NAN, Yv = NAN, Yvv = NAN;
+  for (const auto& c : fitted) {
+    if (c.name == "Nv") Nv = c.value;
+    if (c.name == "Yv") Yv = c.value;
+    if (c.name == "Yv|v|") Yvv = c.value;
+  }
+  EXPECT_TRUE(manta::test::relNear(Nv, (MA(0, 0) - MA(1, 1)) / q3, 0.01)) << Nv;
+  EXPECT_LT(std::abs(Yv), 0.02 * std::abs(Nv));
+  EXPECT_LT(Yvv, -0.05);  // the hull's cross-flow drag, -(1/2) C_D ∫2R ds / L² ≈ -0.08
+}
+
+namespace {
+// A solver that counts its runs and fails after a given number (an interrupted batch).
+class FlakySolver final : public CaptiveSolver {
+ public:
+  explicit FlakySolver(int failAfter) : failAfter_(failAfter) {}
+  std::string name() const override { return "flaky"; }
+  CaptiveResult run(const CaptiveCondition& c) override {
+    if (++calls == failAfter_) throw std::runtime_error("node lost");
+    CaptiveResult r;
+    r.condition = c;
+    r.prime[1] = -0.03 * c.velocity().y() / c.speed;
+    r.loads[1] = 100 * r.prime[1];
+    r.panels = 10;
+    return r;
+  }
+  int calls = 0;
+
+ private:
+  int failAfter_;
+};
+}  // namespace
+
+// Through the database an interrupted batch resumes: the finished runs are served, the rest
+// computed once, and the table ends with every condition exactly once.
+TEST(Captive, InterruptedBatchResumesFromTheDatabase) {
+  const std::string file = testing::TempDir() + "/resume_batch.db";
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(file + ext);
+  manta::coefficients::Database db(file);
+  const CaptiveStore store{&db, db.campaign("test", "hash", "flaky", "")};
+  const auto matrix = seedMatrix();
+  FlakySolver first(20);
+  EXPECT_THROW(runMatrix(first, matrix, kRef, "", store), std::runtime_error);
+  EXPECT_EQ(db.runs(store.campaign).size(), 19u);  // the 19 finished runs are kept
+  FlakySolver second(1000);
+  int served = 0;
+  const std::string csv = testing::TempDir() + "/resume_batch.csv";
+  const auto results = runMatrix(second, matrix, kRef, csv, store, &served);
+  EXPECT_EQ(served, 19);
+  EXPECT_EQ(second.calls, int(matrix.size()) - 19);
+  EXPECT_EQ(results.size(), matrix.size());
+  EXPECT_EQ(db.runs(store.campaign).size(), matrix.size());
+  std::ifstream in(csv);
+  int lines = 0;
+  for (std::string l; std::getline(in, l);) ++lines;
+  EXPECT_EQ(lines, int(matrix.size()) + 1);
+  FlakySolver third(1);  // would fail at once: everything must come from the database
+  EXPECT_NO_THROW(runMatrix(third, matrix, kRef, "", store, &served));
+  EXPECT_EQ(served, int(matrix.size()));
 }
 
 TEST(Captive, BatchWritesRowsAsItGoes) {

@@ -18,6 +18,8 @@
 #include <vector>
 
 #include "manta/cfd/mesh.hpp"
+#include "manta/coefficients/database.hpp"
+#include "manta/coefficients/extraction.hpp"
 
 namespace manta::cfd {
 
@@ -98,9 +100,24 @@ std::unique_ptr<CaptiveSolver> makePanelCaptiveSolver(const Vehicle& vehicle, co
 /// steps at 3.3436 m/s, rotating arm R = 10–16 m in 2 m steps in yaw and pitch at 3.00 m/s.
 std::vector<CaptiveCondition> seedMatrix();
 
-/// Runs a matrix, appending each result to `csv` (flushed per row) when the path is not empty.
+/// Where a batch keeps its runs: the coefficient database and the campaign (vehicle, geometry,
+/// solver settings) the runs belong to.
+struct CaptiveStore {
+  coefficients::Database* database = nullptr;
+  std::int64_t campaign = 0;
+};
+
+/// Runs a matrix. Without a store each result is appended to `csv` (flushed per row) when the
+/// path is not empty. With a store every run is looked up first (served from the database if
+/// it is there) and otherwise computed and stored at once, so an interrupted batch resumes where
+/// it stopped; `csv` is then written whole (atomically) at the end. `served` (optional) counts
+/// the runs that came from the database.
 std::vector<CaptiveResult> runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
-                                     const CaptiveReference& reference, const std::filesystem::path& csv);
+                                     const CaptiveReference& reference, const std::filesystem::path& csv,
+                                     const CaptiveStore& store = {}, int* served = nullptr);
+
+/// The results as a force table for the coefficient fits (coefficients/extraction.hpp).
+coefficients::ForceTable toForceTable(const std::vector<CaptiveResult>& results, const std::string& source);
 
 /// CSV header and row of a result (angles in degrees).
 std::string captiveCsvHeader();

@@ -1,0 +1,72 @@
+// The coefficient database: an SQLite file holding every captive-test run with its campaign
+// (vehicle, geometry hash, solver and its settings) and every fitted coefficient set with the
+// runs and model forms it came from.
+//
+// Each run is written in its own transaction as soon as it finishes, so a batch killed at any
+// point (kill -9 included) keeps every finished run and no half-written one, and a resumed batch
+// is served the finished runs instead of recomputing them. The file carries a schema version;
+// a database of another version is refused, not altered.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "manta/coefficients/extraction.hpp"
+
+namespace manta::coefficients {
+
+/// A stored captive-test run: the condition and nondimensional loads of ForceRow plus the
+/// dimensional loads and diagnostics.
+struct StoredRun {
+  ForceRow row;
+  double loads[6] = {0, 0, 0, 0, 0, 0};  ///< X Y Z [N], K M N [N m]
+  int panels = 0;                        ///< solver size (panels or cells)
+  double wallTime = 0;                   ///< [s]
+  std::string notes;
+};
+
+class Database {
+ public:
+  static constexpr int kSchemaVersion = 1;
+
+  /// Opens (creating if needed) the database file. Throws InputError naming the file for a
+  /// file that is not an SQLite database or has another schema version.
+  explicit Database(const std::filesystem::path& file);
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  /// The campaign of a vehicle geometry (by hash) and solver settings: created on first use,
+  /// found again on later calls with the same hash, solver and settings.
+  std::int64_t campaign(const std::string& vehicle, const std::string& geometryHash, const std::string& solver,
+                        const std::string& settings);
+
+  /// The stored run of this condition in the campaign, if any.
+  std::optional<StoredRun> findRun(std::int64_t campaign, const ForceRow& condition) const;
+  /// Stores one run (one transaction). A condition already stored is left as it is.
+  void insertRun(std::int64_t campaign, const StoredRun& run);
+  /// All runs of a campaign, in the order they were stored.
+  std::vector<StoredRun> runs(std::int64_t campaign) const;
+
+  /// Stores a fitted set with its provenance: the model forms and the ids of the runs used.
+  std::int64_t insertFit(std::int64_t campaign, const std::vector<FittedCoefficient>& coefficients,
+                         const std::string& description);
+  /// The coefficients of the latest fit of a campaign (empty if none).
+  std::vector<FittedCoefficient> latestFit(std::int64_t campaign) const;
+
+  const std::filesystem::path& file() const { return file_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::filesystem::path file_;
+};
+
+/// 64-bit FNV-1a hash of a text, as 16 hex digits (geometry and settings fingerprints).
+std::string fingerprint(const std::string& text);
+
+}  // namespace manta::coefficients

@@ -1,0 +1,68 @@
+// From captive-test forces to coefficients: the force table (one row per run, any source:
+// the panel solver, OpenFOAM, a towing tank) and the seed's extraction rules
+// (shared/seed/method.md), each a Ceres fit (fit.hpp) with standard errors.
+//
+// Model forms, in the prime system of the table (forces / ½ρU²L², moments / ½ρU²L³):
+//   drift        Y′ = Y′v v′ + Y′v|v| v′|v′|,  N′ likewise           v′ = −sin β
+//   incidence    Z′ = Z′w w′ + Z′w|w| w′|w′|,  M′ likewise           w′ = sin α
+//   yaw arm      Y′ = Y′r r′ + Y′r|r| r′|r′|,  N′ likewise           r′ = L/R (through the origin)
+//   pitch arm    Z′ = Z′q q′ + Z′q|q| q′|q′|,  M′ likewise           q′ = L/R
+//   rudder       Y′ = Y′δr δr + Y′δr|δr| δr|δr|, N′ likewise
+//   stern planes Z′ = Z′δs δs + Z′δs|δs| δs|δs|, M′ likewise
+//   straight tow X′ = X′uu (the mean over the speeds: X′ is X/(½ρU²L²) at u′ = 1)
+// The quadratic terms take up the cross-flow (odd, quadratic) part, so the linear terms are
+// slopes at the origin, as the seed and Roddy define them.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "manta/coefficients/fit.hpp"
+
+namespace manta::coefficients {
+
+/// One captive-test run in nondimensional form.
+struct ForceRow {
+  std::string test;                 ///< straight | drift | incidence | arm_yaw | arm_pitch | rudder | stern_planes
+  double speed = 0;                 ///< [m/s]
+  double drift = 0, incidence = 0;  ///< [rad]
+  double armRadius = 0;             ///< [m], 0 = none
+  double rudder = 0, sternPlanes = 0, bowPlanes = 0;  ///< [rad]
+  double prime[6] = {0, 0, 0, 0, 0, 0};               ///< X′ Y′ Z′ K′ M′ N′
+};
+
+struct ForceTable {
+  std::string source;  ///< file or solver name, for messages and provenance
+  std::vector<ForceRow> rows;
+};
+
+/// Reads a captive-test CSV (the columns of manta's captive.csv: test, speed_m_s, drift_deg,
+/// incidence_deg, arm_radius_m, rudder_deg, stern_planes_deg, bow_planes_deg, Xp … Np; other
+/// columns ignored). A condition repeated in the file (a resumed batch) keeps its last row.
+/// Throws InputError naming the file, the line or column and the fault (missing column, not a
+/// number, NaN, unknown test).
+ForceTable readForceTable(const std::filesystem::path& csv);
+
+/// One fitted coefficient with its statistics.
+struct FittedCoefficient {
+  std::string name;  ///< catalogue key (terms.hpp), e.g. "Yv", "Nr", "Ydr"
+  double value = 0, standardError = 0;
+  double rSquared = 0;
+  int points = 0;
+  double rangeMin = 0, rangeMax = 0;  ///< range of the regressor used (v′, w′, r′, q′ or δ [rad])
+  std::string model;                  ///< the model form, e.g. "Y' = Yv v' + Yv|v| v'|v'|"
+};
+
+struct ExtractionOptions {
+  double length = 0;  ///< L of the table's prime system [m], for r′ = q′ = L/R
+  FitOptions fit;
+  int minimumPoints = 3;  ///< per fit; fewer gives an error naming the test
+  void validate() const;
+};
+
+/// Fits every coefficient the table has data for (a test absent from the table is skipped).
+/// Throws InputError (file = table source) when a test has too few points for its model.
+std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, const ExtractionOptions& options);
+
+}  // namespace manta::coefficients

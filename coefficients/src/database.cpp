@@ -1,0 +1,273 @@
+#include "manta/coefficients/database.hpp"
+
+#include <sqlite3.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "manta/coefficients/coefficient_set.hpp"
+
+namespace manta::coefficients {
+
+namespace {
+const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS campaigns (
+  id INTEGER PRIMARY KEY, vehicle TEXT NOT NULL, geometry_hash TEXT NOT NULL, solver TEXT NOT NULL,
+  settings TEXT NOT NULL, created TEXT NOT NULL DEFAULT (datetime('now')),
+  UNIQUE (geometry_hash, solver, settings));
+CREATE TABLE IF NOT EXISTS runs (
+  id INTEGER PRIMARY KEY, campaign INTEGER NOT NULL REFERENCES campaigns(id), test TEXT NOT NULL,
+  speed REAL NOT NULL, drift REAL NOT NULL, incidence REAL NOT NULL, arm_radius REAL NOT NULL,
+  rudder REAL NOT NULL, stern_planes REAL NOT NULL, bow_planes REAL NOT NULL,
+  X REAL, Y REAL, Z REAL, K REAL, M REAL, N REAL, Xp REAL, Yp REAL, Zp REAL, Kp REAL, Mp REAL, Np REAL,
+  panels INTEGER, wall_time REAL, notes TEXT, created TEXT NOT NULL DEFAULT (datetime('now')),
+  UNIQUE (campaign, test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes));
+CREATE TABLE IF NOT EXISTS fits (
+  id INTEGER PRIMARY KEY, campaign INTEGER NOT NULL REFERENCES campaigns(id), description TEXT NOT NULL,
+  runs TEXT NOT NULL, created TEXT NOT NULL DEFAULT (datetime('now')));
+CREATE TABLE IF NOT EXISTS fitted (
+  fit INTEGER NOT NULL REFERENCES fits(id), name TEXT NOT NULL, value REAL NOT NULL, stderr REAL NOT NULL,
+  r_squared REAL, points INTEGER, range_min REAL, range_max REAL, model TEXT, PRIMARY KEY (fit, name));
+)sql";
+
+// A prepared statement, finalised on scope exit.
+struct Statement {
+  sqlite3_stmt* s = nullptr;
+  Statement(sqlite3* db, const char* sql, const std::string& file) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s, nullptr) != SQLITE_OK)
+      throw InputError(file, "(database)", std::string("cannot prepare a query: ") + sqlite3_errmsg(db));
+  }
+  ~Statement() { sqlite3_finalize(s); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+};
+}  // namespace
+
+struct Database::Impl {
+  sqlite3* db = nullptr;
+  std::string file;
+  void exec(const char* sql) const {
+    char* err = nullptr;
+    if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+      const std::string msg = err ? err : "unknown error";
+      sqlite3_free(err);
+      throw InputError(file, "(database)", msg);
+    }
+  }
+  void step(Statement& st) const {
+    const int rc = sqlite3_step(st.s);
+    if (rc != SQLITE_DONE && rc != SQLITE_ROW) throw InputError(file, "(database)", sqlite3_errmsg(db));
+  }
+  // Binds the condition columns of a run starting at parameter `first`.
+  static void bindCondition(sqlite3_stmt* s, int first, const ForceRow& r) {
+    sqlite3_bind_text(s, first, r.test.c_str(), -1, SQLITE_TRANSIENT);
+    const double v[7] = {r.speed, r.drift, r.incidence, r.armRadius, r.rudder, r.sternPlanes, r.bowPlanes};
+    for (int k = 0; k < 7; ++k) sqlite3_bind_double(s, first + 1 + k, v[k]);
+  }
+};
+
+Database::Database(const std::filesystem::path& file) : impl_(std::make_unique<Impl>()), file_(file) {
+  impl_->file = file.string();
+  if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path());
+  if (sqlite3_open_v2(impl_->file.c_str(), &impl_->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    const std::string msg = impl_->db ? sqlite3_errmsg(impl_->db) : "cannot open";
+    sqlite3_close(impl_->db);
+    impl_->db = nullptr;
+    throw InputError(impl_->file, "(database)", msg);
+  }
+  sqlite3_busy_timeout(impl_->db, 10000);
+  try {
+    // Write-ahead log with full sync: a committed run survives a crash of the process.
+    impl_->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON;");
+    // A database of another schema version is refused before anything is written.
+    {
+      Statement exists(impl_->db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'",
+                       impl_->file);
+      const bool hasMeta = sqlite3_step(exists.s) == SQLITE_ROW && sqlite3_column_int(exists.s, 0) > 0;
+      if (!hasMeta) {
+        Statement tables(impl_->db, "SELECT count(*) FROM sqlite_master WHERE type = 'table'", impl_->file);
+        if (sqlite3_step(tables.s) == SQLITE_ROW && sqlite3_column_int(tables.s, 0) > 0)
+          throw InputError(impl_->file, "schema_version", "an SQLite file, but not a manta database");
+      }
+      Statement q(impl_->db, hasMeta ? "SELECT value FROM meta WHERE key = 'schema_version'" : "SELECT NULL WHERE 0",
+                  impl_->file);
+      if (sqlite3_step(q.s) == SQLITE_ROW) {
+        const std::string v = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
+        if (v != std::to_string(kSchemaVersion))
+          throw InputError(
+              impl_->file, "schema_version",
+              "database schema version " + v + "; this manta reads version " + std::to_string(kSchemaVersion));
+      }
+    }
+    impl_->exec("BEGIN IMMEDIATE");
+    impl_->exec(kSchema);
+    impl_->exec(
+        ("INSERT OR IGNORE INTO meta (key, value) VALUES ('schema_version', '" + std::to_string(kSchemaVersion) + "')")
+            .c_str());
+    impl_->exec("COMMIT");
+  } catch (const std::exception& e) {
+    sqlite3_close(impl_->db);
+    impl_->db = nullptr;
+    if (const auto* ie = dynamic_cast<const InputError*>(&e)) throw *ie;
+    throw InputError(impl_->file, "(database)", e.what());
+  }
+}
+
+Database::~Database() {
+  if (impl_ && impl_->db) sqlite3_close(impl_->db);
+}
+
+std::int64_t Database::campaign(const std::string& vehicle, const std::string& hash, const std::string& solver,
+                                const std::string& settings) {
+  {
+    Statement ins(impl_->db,
+                  "INSERT OR IGNORE INTO campaigns (vehicle, geometry_hash, solver, settings) VALUES (?, ?, ?, ?)",
+                  impl_->file);
+    sqlite3_bind_text(ins.s, 1, vehicle.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(ins.s, 2, hash.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(ins.s, 3, solver.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(ins.s, 4, settings.c_str(), -1, SQLITE_TRANSIENT);
+    impl_->step(ins);
+  }
+  Statement q(impl_->db, "SELECT id FROM campaigns WHERE geometry_hash = ? AND solver = ? AND settings = ?",
+              impl_->file);
+  sqlite3_bind_text(q.s, 1, hash.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q.s, 2, solver.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q.s, 3, settings.c_str(), -1, SQLITE_TRANSIENT);
+  if (sqlite3_step(q.s) != SQLITE_ROW) throw InputError(impl_->file, "campaigns", "campaign not stored");
+  return sqlite3_column_int64(q.s, 0);
+}
+
+namespace {
+constexpr const char* kRunColumns =
+    "test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes, X, Y, Z, K, M, N, "
+    "Xp, Yp, Zp, Kp, Mp, Np, panels, wall_time, notes";
+StoredRun readRun(sqlite3_stmt* s) {
+  StoredRun r;
+  r.row.test = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  double* c[7] = {&r.row.speed,  &r.row.drift,       &r.row.incidence, &r.row.armRadius,
+                  &r.row.rudder, &r.row.sternPlanes, &r.row.bowPlanes};
+  for (int k = 0; k < 7; ++k) *c[k] = sqlite3_column_double(s, 1 + k);
+  for (int k = 0; k < 6; ++k) r.loads[k] = sqlite3_column_double(s, 8 + k);
+  for (int k = 0; k < 6; ++k) r.row.prime[k] = sqlite3_column_double(s, 14 + k);
+  r.panels = sqlite3_column_int(s, 20);
+  r.wallTime = sqlite3_column_double(s, 21);
+  const auto* n = sqlite3_column_text(s, 22);
+  r.notes = n ? reinterpret_cast<const char*>(n) : "";
+  return r;
+}
+}  // namespace
+
+std::optional<StoredRun> Database::findRun(std::int64_t campaign, const ForceRow& c) const {
+  const std::string sql = std::string("SELECT ") + kRunColumns +
+                          " FROM runs WHERE campaign = ? AND test = ? AND speed = ? AND drift = ? AND incidence = ? "
+                          "AND arm_radius = ? AND rudder = ? AND stern_planes = ? AND bow_planes = ?";
+  Statement q(impl_->db, sql.c_str(), impl_->file);
+  sqlite3_bind_int64(q.s, 1, campaign);
+  Impl::bindCondition(q.s, 2, c);
+  if (sqlite3_step(q.s) != SQLITE_ROW) return std::nullopt;
+  return readRun(q.s);
+}
+
+void Database::insertRun(std::int64_t campaign, const StoredRun& r) {
+  const std::string sql = std::string("INSERT OR IGNORE INTO runs (campaign, ") + kRunColumns +
+                          ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
+  Statement ins(impl_->db, sql.c_str(), impl_->file);
+  sqlite3_bind_int64(ins.s, 1, campaign);
+  Impl::bindCondition(ins.s, 2, r.row);
+  for (int k = 0; k < 6; ++k) sqlite3_bind_double(ins.s, 10 + k, r.loads[k]);
+  for (int k = 0; k < 6; ++k) sqlite3_bind_double(ins.s, 16 + k, r.row.prime[k]);
+  sqlite3_bind_int(ins.s, 22, r.panels);
+  sqlite3_bind_double(ins.s, 23, r.wallTime);
+  sqlite3_bind_text(ins.s, 24, r.notes.c_str(), -1, SQLITE_TRANSIENT);
+  impl_->step(ins);  // one statement = one (autocommit) transaction
+}
+
+std::vector<StoredRun> Database::runs(std::int64_t campaign) const {
+  const std::string sql = std::string("SELECT ") + kRunColumns + " FROM runs WHERE campaign = ? ORDER BY id";
+  Statement q(impl_->db, sql.c_str(), impl_->file);
+  sqlite3_bind_int64(q.s, 1, campaign);
+  std::vector<StoredRun> out;
+  while (sqlite3_step(q.s) == SQLITE_ROW) out.push_back(readRun(q.s));
+  return out;
+}
+
+std::int64_t Database::insertFit(std::int64_t campaign, const std::vector<FittedCoefficient>& coefficients,
+                                 const std::string& description) {
+  // The fit and all its coefficients in one transaction: never half a set.
+  impl_->exec("BEGIN IMMEDIATE");
+  try {
+    std::string runIds;
+    {
+      Statement q(impl_->db, "SELECT group_concat(id) FROM runs WHERE campaign = ?", impl_->file);
+      sqlite3_bind_int64(q.s, 1, campaign);
+      if (sqlite3_step(q.s) == SQLITE_ROW && sqlite3_column_text(q.s, 0))
+        runIds = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
+    }
+    std::int64_t id = 0;
+    {
+      Statement ins(impl_->db, "INSERT INTO fits (campaign, description, runs) VALUES (?, ?, ?)", impl_->file);
+      sqlite3_bind_int64(ins.s, 1, campaign);
+      sqlite3_bind_text(ins.s, 2, description.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_text(ins.s, 3, runIds.c_str(), -1, SQLITE_TRANSIENT);
+      impl_->step(ins);
+      id = sqlite3_last_insert_rowid(impl_->db);
+    }
+    for (const auto& c : coefficients) {
+      Statement ins(impl_->db,
+                    "INSERT INTO fitted (fit, name, value, stderr, r_squared, points, range_min, range_max, model) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                    impl_->file);
+      sqlite3_bind_int64(ins.s, 1, id);
+      sqlite3_bind_text(ins.s, 2, c.name.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_double(ins.s, 3, c.value);
+      sqlite3_bind_double(ins.s, 4, c.standardError);
+      sqlite3_bind_double(ins.s, 5, c.rSquared);
+      sqlite3_bind_int(ins.s, 6, c.points);
+      sqlite3_bind_double(ins.s, 7, c.rangeMin);
+      sqlite3_bind_double(ins.s, 8, c.rangeMax);
+      sqlite3_bind_text(ins.s, 9, c.model.c_str(), -1, SQLITE_TRANSIENT);
+      impl_->step(ins);
+    }
+    impl_->exec("COMMIT");
+    return id;
+  } catch (...) {
+    sqlite3_exec(impl_->db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::vector<FittedCoefficient> Database::latestFit(std::int64_t campaign) const {
+  Statement q(impl_->db,
+              "SELECT name, value, stderr, r_squared, points, range_min, range_max, model FROM fitted WHERE fit = "
+              "(SELECT max(id) FROM fits WHERE campaign = ?) ORDER BY rowid",
+              impl_->file);
+  sqlite3_bind_int64(q.s, 1, campaign);
+  std::vector<FittedCoefficient> out;
+  while (sqlite3_step(q.s) == SQLITE_ROW) {
+    FittedCoefficient c;
+    c.name = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
+    c.value = sqlite3_column_double(q.s, 1);
+    c.standardError = sqlite3_column_double(q.s, 2);
+    c.rSquared = sqlite3_column_double(q.s, 3);
+    c.points = sqlite3_column_int(q.s, 4);
+    c.rangeMin = sqlite3_column_double(q.s, 5);
+    c.rangeMax = sqlite3_column_double(q.s, 6);
+    const auto* m = sqlite3_column_text(q.s, 7);
+    c.model = m ? reinterpret_cast<const char*>(m) : "";
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::string fingerprint(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace manta::coefficients

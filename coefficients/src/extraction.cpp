@@ -1,0 +1,169 @@
+#include "manta/coefficients/extraction.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "manta/coefficients/coefficient_set.hpp"
+
+namespace manta::coefficients {
+
+namespace {
+constexpr double kDeg = M_PI / 180;
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream s(line);
+  while (std::getline(s, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+}  // namespace
+
+ForceTable readForceTable(const std::filesystem::path& csv) {
+  const std::string file = csv.string();
+  std::ifstream in(csv);
+  if (!in) throw InputError(file, "(file)", "cannot be opened");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(file, "(header)", "the file is empty");
+  const auto header = splitCsv(line);
+  std::map<std::string, int> col;
+  for (int i = 0; i < int(header.size()); ++i) col[header[i]] = i;
+  const char* needed[] = {"test",
+                          "speed_m_s",
+                          "drift_deg",
+                          "incidence_deg",
+                          "arm_radius_m",
+                          "rudder_deg",
+                          "stern_planes_deg",
+                          "bow_planes_deg",
+                          "Xp",
+                          "Yp",
+                          "Zp",
+                          "Kp",
+                          "Mp",
+                          "Np"};
+  for (const char* c : needed)
+    if (!col.count(c)) throw InputError(file, c, "column missing from the header");
+  ForceTable t;
+  t.source = file;
+  std::map<std::string, std::size_t> byCondition;  // condition key -> row index (last wins)
+  int lineNo = 1;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (line.empty()) continue;
+    const auto cells = splitCsv(line);
+    const std::string where = "line " + std::to_string(lineNo);
+    if (cells.size() < header.size()) throw InputError(file, where, "has fewer cells than the header");
+    auto number = [&](const char* name) {
+      const std::string& s = cells[col[name]];
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(s, &used);
+      } catch (const std::exception&) {
+        throw InputError(file, where + ", " + name, "\"" + s + "\" is not a number");
+      }
+      if (used != s.size()) throw InputError(file, where + ", " + name, "\"" + s + "\" is not a number");
+      if (!std::isfinite(v)) throw InputError(file, where + ", " + name, "is not finite");
+      return v;
+    };
+    ForceRow r;
+    r.test = cells[col["test"]];
+    static const char* tests[] = {"straight", "drift", "incidence", "arm_yaw", "arm_pitch", "rudder", "stern_planes"};
+    bool known = false;
+    for (const char* k : tests) known = known || r.test == k;
+    if (!known) throw InputError(file, where + ", test", "unknown test \"" + r.test + "\"");
+    r.speed = number("speed_m_s");
+    if (!(r.speed > 0)) throw InputError(file, where + ", speed_m_s", "must be positive");
+    r.drift = number("drift_deg") * kDeg;
+    r.incidence = number("incidence_deg") * kDeg;
+    r.armRadius = number("arm_radius_m");
+    r.rudder = number("rudder_deg") * kDeg;
+    r.sternPlanes = number("stern_planes_deg") * kDeg;
+    r.bowPlanes = number("bow_planes_deg") * kDeg;
+    const char* loads[] = {"Xp", "Yp", "Zp", "Kp", "Mp", "Np"};
+    for (int k = 0; k < 6; ++k) r.prime[k] = number(loads[k]);
+    std::string key = r.test;
+    for (const char* c : {"speed_m_s", "drift_deg", "incidence_deg", "arm_radius_m", "rudder_deg", "stern_planes_deg",
+                          "bow_planes_deg"})
+      key += "," + cells[col[c]];
+    const auto it = byCondition.find(key);
+    if (it != byCondition.end()) {
+      t.rows[it->second] = r;  // a repeated condition (resumed batch): the last row counts
+    } else {
+      byCondition[key] = t.rows.size();
+      t.rows.push_back(r);
+    }
+  }
+  if (t.rows.empty()) throw InputError(file, "(rows)", "no data rows");
+  return t;
+}
+
+void ExtractionOptions::validate() const {
+  if (!(length > 0)) throw std::invalid_argument("extraction: length (L of the prime system) must be positive");
+  if (minimumPoints < 3) throw std::invalid_argument("extraction: minimumPoints must be at least 3");
+  fit.validate();
+}
+
+std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, const ExtractionOptions& o) {
+  o.validate();
+  std::vector<FittedCoefficient> out;
+  // One sweep: the rows of `test`, their regressor x, and for each load index k the linear
+  // coefficient name and its quadratic companion.
+  auto sweep = [&](const std::string& test, auto regressor, bool throughOrigin,
+                   const std::vector<std::tuple<int, std::string, std::string, std::string>>& fits) {
+    std::vector<double> x;
+    std::vector<const ForceRow*> rows;
+    for (const auto& r : table.rows)
+      if (r.test == test) x.push_back(regressor(r)), rows.push_back(&r);
+    if (rows.empty()) return;
+    if (int(rows.size()) < o.minimumPoints)
+      throw InputError(table.source, test,
+                       std::to_string(rows.size()) + " runs are too few for a two-term fit (at least " +
+                           std::to_string(o.minimumPoints) + ")");
+    // Rotary tests run at one sign of r′ only: the fit goes through the origin (the straight
+    // tow has no side force), as the seed prescribes. Static and control sweeps are symmetric.
+    (void)throughOrigin;
+    std::vector<double> xx;
+    for (double v : x) xx.push_back(v * std::abs(v));
+    for (const auto& [k, linear, quadratic, model] : fits) {
+      std::vector<double> y;
+      for (const auto* r : rows) y.push_back(r->prime[k]);
+      FitResult f;
+      try {
+        f = fitLinear({linear, quadratic}, {x, xx}, y, o.fit);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(table.source, test + " / " + linear, e.what());
+      }
+      out.push_back({linear, f[linear], f.errorOf(linear), f.rSquared, f.points, f.xMin, f.xMax, model});
+      out.push_back({quadratic, f[quadratic], f.errorOf(quadratic), f.rSquared, f.points, f.xMin, f.xMax, model});
+    }
+  };
+  sweep("drift", [](const ForceRow& r) { return -std::sin(r.drift); }, false,
+        {{1, "Yv", "Yv|v|", "Y' = Yv v' + Yv|v| v'|v'|"}, {5, "Nv", "Nv|v|", "N' = Nv v' + Nv|v| v'|v'|"}});
+  sweep("incidence", [](const ForceRow& r) { return std::sin(r.incidence); }, false,
+        {{2, "Zw", "Zw|w|", "Z' = Zw w' + Zw|w| w'|w'|"}, {4, "Mw", "Mw|w|", "M' = Mw w' + Mw|w| w'|w'|"}});
+  sweep("arm_yaw", [&](const ForceRow& r) { return o.length / r.armRadius; }, true,
+        {{1, "Yr", "Yr|r|", "Y' = Yr r' + Yr|r| r'|r'|"}, {5, "Nr", "Nr|r|", "N' = Nr r' + Nr|r| r'|r'|"}});
+  sweep("arm_pitch", [&](const ForceRow& r) { return o.length / r.armRadius; }, true,
+        {{2, "Zq", "Zq|q|", "Z' = Zq q' + Zq|q| q'|q'|"}, {4, "Mq", "Mq|q|", "M' = Mq q' + Mq|q| q'|q'|"}});
+  sweep("rudder", [](const ForceRow& r) { return r.rudder; }, false,
+        {{1, "Ydr", "Ydr|dr|", "Y' = Ydr dr + Ydr|dr| dr|dr|"}, {5, "Ndr", "Ndr|dr|", "N' = Ndr dr + Ndr|dr| dr|dr|"}});
+  sweep("stern_planes", [](const ForceRow& r) { return r.sternPlanes; }, false,
+        {{2, "Zds", "Zds|ds|", "Z' = Zds ds + Zds|ds| ds|ds|"}, {4, "Mds", "Mds|ds|", "M' = Mds ds + Mds|ds| ds|ds|"}});
+  // X′uu: the straight tows at their speeds; X′ = X′uu u′² with u′ = 1, fitted as a constant.
+  std::vector<double> ones, xs;
+  for (const auto& r : table.rows)
+    if (r.test == "straight") ones.push_back(1.0), xs.push_back(r.prime[0]);
+  if (ones.size() >= 2) {
+    const FitResult f = fitLinear({"Xuu"}, {ones}, xs, o.fit);
+    out.push_back({"Xuu", f["Xuu"], f.errorOf("Xuu"), f.rSquared, f.points, 1.0, 1.0, "X' = Xuu u'^2 (straight tows)"});
+  }
+  return out;
+}
+
+}  // namespace manta::coefficients

@@ -1,0 +1,109 @@
+#include "manta/coefficients/database.hpp"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "manta/coefficients/coefficient_set.hpp"
+
+using namespace manta::coefficients;
+
+namespace {
+std::string freshFile(const std::string& name) {
+  const std::string f = testing::TempDir() + "/" + name;
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(f + ext);
+  return f;
+}
+StoredRun run(const std::string& test, double drift, double Yp) {
+  StoredRun r;
+  r.row.test = test;
+  r.row.speed = 3.0;
+  r.row.drift = drift;
+  r.row.prime[1] = Yp;
+  r.loads[1] = Yp * 4491 * 18.16;
+  r.panels = 1234;
+  r.wallTime = 0.02;
+  return r;
+}
+}  // namespace
+
+// Runs are stored per campaign, found again by their condition (exactly), kept across
+// reopening, and a condition stored twice stays one row.
+TEST(Database, StoresFindsAndNeverDuplicatesRuns) {
+  const std::string f = freshFile("runs.db");
+  std::int64_t c1 = 0;
+  {
+    Database db(f);
+    c1 = db.campaign("SUBOFF", fingerprint("geometry A"), "panel", "mesh 40 16");
+    EXPECT_EQ(db.campaign("SUBOFF", fingerprint("geometry A"), "panel", "mesh 40 16"), c1);
+    const auto c2 = db.campaign("SUBOFF", fingerprint("geometry B"), "panel", "mesh 40 16");
+    EXPECT_NE(c2, c1);
+    db.insertRun(c1, run("drift", 0.0349, 0.0011));
+    db.insertRun(c1, run("drift", -0.0349, -0.0011));
+    db.insertRun(c1, run("drift", 0.0349, 0.9999));  // the same condition again: ignored
+    EXPECT_TRUE(db.runs(c2).empty());
+  }
+  Database db(f);
+  const auto all = db.runs(c1);
+  ASSERT_EQ(all.size(), 2u);
+  ForceRow q;
+  q.test = "drift";
+  q.speed = 3.0;
+  q.drift = 0.0349;
+  const auto found = db.findRun(c1, q);
+  ASSERT_TRUE(found.has_value());
+  EXPECT_DOUBLE_EQ(found->row.prime[1], 0.0011);
+  EXPECT_EQ(found->panels, 1234);
+  q.drift = 0.0350;
+  EXPECT_FALSE(db.findRun(c1, q).has_value());
+}
+
+TEST(Database, FitsKeepTheirCoefficientsAndProvenance) {
+  const std::string f = freshFile("fits.db");
+  Database db(f);
+  const auto c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
+  db.insertRun(c, run("drift", 0.1, 0.007));
+  EXPECT_TRUE(db.latestFit(c).empty());
+  std::vector<FittedCoefficient> fit = {{"Yv", -0.0305, 4.9e-5, 0.99999, 15, -0.24, 0.24, "Y' = Yv v' + Yv|v| v'|v'|"},
+                                        {"Nv", -0.0149, 2.4e-5, 0.99998, 15, -0.24, 0.24, "N' = ..."}};
+  db.insertFit(c, fit, "seed rules, squared loss");
+  fit[0].value = -0.031;
+  db.insertFit(c, fit, "second fit");
+  const auto latest = db.latestFit(c);
+  ASSERT_EQ(latest.size(), 2u);
+  EXPECT_DOUBLE_EQ(latest[0].value, -0.031);
+  EXPECT_DOUBLE_EQ(latest[1].standardError, 2.4e-5);
+  EXPECT_EQ(latest[0].model, "Y' = Yv v' + Yv|v| v'|v'|");
+}
+
+// Another schema version, an SQLite file of something else, and a file that is not a
+// database are refused by name; none of them is modified.
+TEST(Database, ForeignFilesAreRefused) {
+  const std::string f = freshFile("old.db");
+  { Database db(f); }
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(f.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "UPDATE meta SET value = '0' WHERE key = 'schema_version'", nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(raw);
+  auto refuses = [](const std::string& file, const std::string& pattern) {
+    try {
+      Database db(file);
+      ADD_FAILURE() << file << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
+    }
+  };
+  refuses(f, "old.db: schema_version: database schema version 0; this manta reads version 1");
+  const std::string other = freshFile("other.db");
+  ASSERT_EQ(sqlite3_open(other.c_str(), &raw), SQLITE_OK);
+  sqlite3_exec(raw, "CREATE TABLE t (x)", nullptr, nullptr, nullptr);
+  sqlite3_close(raw);
+  refuses(other, "other.db: schema_version: an SQLite file, but not a manta database");
+  const std::string text = freshFile("text.db");
+  { std::ofstream(text) << "not a database at all, just some text that is long enough to have a header\n"; }
+  refuses(text, "text.db: \\(database\\): file is not a database");
+}

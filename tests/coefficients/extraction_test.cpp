@@ -1,0 +1,152 @@
+#include "manta/coefficients/extraction.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <regex>
+
+#include "manta/coefficients/coefficient_set.hpp"
+
+using namespace manta::coefficients;
+
+namespace {
+constexpr double kDeg = M_PI / 180;
+const double L = 4.261;
+
+// A table synthesised from known coefficients in the extraction's model forms.
+ForceTable synthetic(double noise, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> e(0.0, noise);
+  auto odd = [](double x) { return x * std::abs(x); };
+  ForceTable t;
+  t.source = "synthetic";
+  for (int d = -14; d <= 14; d += 2) {
+    ForceRow r{"drift", 3.0, d * kDeg};
+    const double v = -std::sin(r.drift);
+    r.prime[1] = -0.0305 * v - 0.084 * odd(v) + e(rng);
+    r.prime[5] = -0.0149 * v + 0.0033 * odd(v) + e(rng);
+    t.rows.push_back(r);
+  }
+  for (double R : {10.0, 12.0, 14.0, 16.0}) {
+    ForceRow r{"arm_yaw", 3.0};
+    r.armRadius = R;
+    const double rr = L / R;
+    r.prime[1] = 0.0053 * rr + 0.0006 * rr * rr + e(rng);
+    r.prime[5] = -0.0044 * rr - 0.0022 * rr * rr + e(rng);
+    t.rows.push_back(r);
+  }
+  for (int d = -10; d <= 10; d += 5) {
+    ForceRow r{"rudder", 3.3436};
+    r.rudder = d * kDeg;
+    r.prime[1] = 0.0059 * r.rudder + 0.002 * odd(r.rudder) + e(rng);
+    r.prime[5] = -0.0022 * r.rudder - 0.0009 * odd(r.rudder) + e(rng);
+    t.rows.push_back(r);
+  }
+  return t;
+}
+
+double valueOf(const std::vector<FittedCoefficient>& c, const std::string& name, double* se = nullptr) {
+  for (const auto& k : c)
+    if (k.name == name) {
+      if (se) *se = k.standardError;
+      return k.value;
+    }
+  ADD_FAILURE() << "no " << name;
+  return NAN;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string f = testing::TempDir() + "/" + name;
+  std::ofstream(f) << text;
+  return f;
+}
+const std::string kHeader =
+    "test,speed_m_s,drift_deg,incidence_deg,arm_radius_m,rudder_deg,stern_planes_deg,bow_planes_deg,"
+    "X_N,Y_N,Z_N,K_Nm,M_Nm,N_Nm,Xp,Yp,Zp,Kp,Mp,Np,panels,wall_time_s,solver\n";
+}  // namespace
+
+// Noise-free forces give back the coefficients they were made from.
+TEST(Extraction, RecoversKnownCoefficients) {
+  ExtractionOptions o;
+  o.length = L;
+  const auto c = extractCoefficients(synthetic(0.0, 1), o);
+  EXPECT_NEAR(valueOf(c, "Yv"), -0.0305, 1e-12);
+  EXPECT_NEAR(valueOf(c, "Yv|v|"), -0.084, 1e-11);
+  EXPECT_NEAR(valueOf(c, "Nv"), -0.0149, 1e-12);
+  EXPECT_NEAR(valueOf(c, "Yr"), 0.0053, 1e-11);
+  EXPECT_NEAR(valueOf(c, "Nr"), -0.0044, 1e-11);
+  EXPECT_NEAR(valueOf(c, "Ydr"), 0.0059, 1e-12);
+  EXPECT_NEAR(valueOf(c, "Ndr"), -0.0022, 1e-12);
+}
+
+// With noise, the estimates fall inside their 2σ intervals in at least 90 % of seeded trials
+// for the drift sweep (15 points, 13 degrees of freedom: 93 % expected). A four-radius arm
+// fit has 2 degrees of freedom, where 2σ covers only 82 % (Student's t): checked against that.
+TEST(Extraction, NoisyForcesWithinTwoSigma) {
+  ExtractionOptions o;
+  o.length = L;
+  int drift = 0, arm = 0;
+  const int trials = 300;
+  for (unsigned seed = 0; seed < trials; ++seed) {
+    const auto c = extractCoefficients(synthetic(5e-5, seed), o);
+    double se = 0;
+    drift += std::abs(valueOf(c, "Yv", &se) + 0.0305) <= 2 * se;
+    drift += std::abs(valueOf(c, "Nv", &se) + 0.0149) <= 2 * se;
+    arm += std::abs(valueOf(c, "Nr", &se) + 0.0044) <= 2 * se;
+  }
+  EXPECT_GE(drift, int(0.90 * 2 * trials)) << drift;
+  EXPECT_LE(drift, int(0.98 * 2 * trials)) << drift;
+  EXPECT_GE(arm, int(0.74 * trials)) << arm;
+  EXPECT_LE(arm, int(0.90 * trials)) << arm;
+}
+
+TEST(Extraction, ReadsTheCaptiveCsvAndKeepsTheLastRepeat) {
+  const std::string f =
+      write("forces.csv", kHeader +
+                              "drift,3,2,0,0,0,0,0,0,0,0,0,0,0,-0.001,0.0011,0,0,0,0.0005,100,0.01,panel\n"
+                              "drift,3,2,0,0,0,0,0,0,0,0,0,0,0,-0.001,0.0012,0,0,0,0.0005,100,0.01,panel\n"
+                              "straight,3,0,0,0,0,0,0,0,0,0,0,0,0,-0.001,0,0,0,0,0,100,0.01,panel\n");
+  const auto t = readForceTable(f);
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.rows[0].prime[1], 0.0012);
+  EXPECT_NEAR(t.rows[0].drift, 2 * kDeg, 1e-15);
+}
+
+// Bad tables name the file, the place and the fault.
+TEST(Extraction, BadTablesAreRefused) {
+  auto refuses = [](const std::string& file, const std::string& pattern) {
+    try {
+      readForceTable(file);
+      ADD_FAILURE() << file << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
+    }
+  };
+  refuses(write("no_np.csv",
+                "test,speed_m_s,drift_deg,incidence_deg,arm_radius_m,rudder_deg,stern_planes_deg,"
+                "bow_planes_deg,Xp,Yp,Zp,Kp,Mp\ndrift,3,2,0,0,0,0,0,0,0,0,0,0\n"),
+          "no_np.csv: Np: column missing");
+  refuses(write("nan.csv", kHeader + "drift,3,2,0,0,0,0,0,0,0,0,0,0,0,-0.001,nan,0,0,0,0,1,1,panel\n"),
+          "nan.csv: line 2, Yp: is not finite");
+  refuses(write("word.csv", kHeader + "drift,3,two,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,1,panel\n"),
+          "word.csv: line 2, drift_deg: \"two\" is not a number");
+  refuses(write("test.csv", kHeader + "spin,3,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,1,panel\n"),
+          "test.csv: line 2, test: unknown test");
+  // Too few points for a two-term model.
+  ForceTable few;
+  few.source = "few.csv";
+  for (int d : {-2, 2}) {
+    ForceRow r{"drift", 3.0, d * kDeg};
+    few.rows.push_back(r);
+  }
+  ExtractionOptions o;
+  o.length = L;
+  try {
+    extractCoefficients(few, o);
+    ADD_FAILURE() << "two drift runs accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("few.csv: drift: 2 runs are too few"))) << e.what();
+  }
+}
