@@ -193,6 +193,43 @@ Case toCase(const CommonArgs& a, const std::string& type) {
 
 }  // namespace
 
+// The fitted coefficients as a table (next to a reference set on the same length, if given)
+// and, if `json` is not empty, as a JSON file.
+static void printFits(const std::vector<manta::coefficients::FittedCoefficient>& fitted, const std::string& reference,
+                      double length, const std::string& source, const std::string& json) {
+  namespace co = manta::coefficients;
+  std::optional<co::CoefficientSet> ref;
+  if (!reference.empty()) {
+    ref = co::readCoefficientSet(reference);
+    if (std::abs(ref->reference.length - length) > 1e-9) ref = co::withReferenceLength(*ref, length, "L");
+  }
+  std::cout << fmt::format("{:>9} {:>12} {:>10} {:>8} {:>4}  {:>20}  {:>11} {:>8}\n", "coef", "value", "std err", "R2",
+                           "n", "range", "reference", "diff");
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& c : fitted) {
+    std::string refText = "-", diff = "-";
+    if (ref && ref->has(c.name)) {
+      const double rv = ref->coefficients.at(c.name).value;
+      refText = fmt::format("{:.6f}", rv);
+      if (rv != 0) diff = fmt::format("{:+.0f} %", 100 * (std::abs(c.value) - std::abs(rv)) / std::abs(rv));
+    }
+    std::cout << fmt::format("{:>9} {:>12.6f} {:>10.2e} {:>8.5f} {:>4}  [{:>8.4f}, {:>8.4f}]  {:>11} {:>8}\n", c.name,
+                             c.value, c.standardError, c.rSquared, c.points, c.rangeMin, c.rangeMax, refText, diff);
+    j.push_back({{"name", c.name},
+                 {"value", c.value},
+                 {"stderr", c.standardError},
+                 {"r_squared", c.rSquared},
+                 {"points", c.points},
+                 {"range", {c.rangeMin, c.rangeMax}},
+                 {"model", c.model}});
+  }
+  if (ref) std::cout << "diff: |manta| relative to |reference|, both on L = " << length << " m\n";
+  if (!json.empty()) {
+    nlohmann::json doc{{"source", source}, {"length_m", length}, {"coefficients", j}};
+    co::writeFileAtomic(json, doc.dump(2) + "\n");
+  }
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"manta: submarine maneuvering toolkit (Feldman-form 6-DoF simulator)"};
   app.require_subcommand(1);
@@ -288,6 +325,10 @@ int main(int argc, char** argv) {
                   "control deflections: linearised (turned normals, one matrix) or geometry (re-meshed)")
       ->check(CLI::IsMember({"linearised", "geometry"}));
   cap->add_option("--db", capDb, "coefficient database (SQLite): runs stored as they finish, finished runs reused");
+  bool capFit = false;
+  std::string capReference;
+  cap->add_flag("--fit", capFit, "fit the coefficients (Ceres) and store the fit in the database");
+  cap->add_option("--reference", capReference, "coefficient set to compare the fit with")->check(CLI::ExistingFile);
 
   CLI11_PARSE(app, argc, argv);
 
@@ -380,6 +421,20 @@ int main(int argc, char** argv) {
             -P(2, 4), -P(4, 2));
         if (!capOut.empty()) co::writeFileAtomic(fs::path(capOut) / "added_mass.json", j.dump(2) + "\n");
       }
+      if (capFit) {
+        co::ExtractionOptions eo;
+        eo.length = vf.reference.length;
+        const auto fitted = co::extractCoefficients(cfd::toForceTable(results, capFile), eo);
+        std::cout << fmt::format("fits by Ceres on L = {} m, origin {} m aft of the nose:\n", vf.reference.length,
+                                 vf.reference.originAftOfNose);
+        printFits(fitted, capReference, vf.reference.length, capFile,
+                  capOut.empty() ? std::string() : (fs::path(capOut) / "coefficients.json").string());
+        if (db) {
+          const auto id = db->insertFit(store.campaign, fitted, "seed extraction rules (coefficients/extraction.hpp)");
+          std::cout << fmt::format("fit {} stored in {} (campaign {}, {} runs)\n", id, capDb, store.campaign,
+                                   results.size());
+        }
+      }
       std::cout << fmt::format("{} runs in {:.2f} s wall\n", results.size(),
                                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       return 0;
@@ -413,39 +468,9 @@ int main(int argc, char** argv) {
       }
       const auto table = co::readForceTable(fitCsv);
       const auto fitted = co::extractCoefficients(table, o);
-      std::optional<co::CoefficientSet> ref;
-      if (!fitReference.empty()) {
-        ref = co::readCoefficientSet(fitReference);
-        if (std::abs(ref->reference.length - fitLength) > 1e-9) ref = co::withReferenceLength(*ref, fitLength, "L");
-      }
       std::cout << fmt::format("{}: {} runs, L = {} m; fits by Ceres ({} loss)\n", fitCsv, table.rows.size(), fitLength,
                                fitRobust ? "Huber" : "squared");
-      std::cout << fmt::format("{:>9} {:>12} {:>10} {:>8} {:>4}  {:>20}  {:>11} {:>8}\n", "coef", "value", "std err",
-                               "R2", "n", "range", "reference", "diff");
-      nlohmann::json j = nlohmann::json::array();
-      for (const auto& c : fitted) {
-        std::string refText = "-", diff = "-";
-        if (ref && ref->has(c.name)) {
-          const double rv = ref->coefficients.at(c.name).value;
-          refText = fmt::format("{:.6f}", rv);
-          if (rv != 0) diff = fmt::format("{:+.0f} %", 100 * (std::abs(c.value) - std::abs(rv)) / std::abs(rv));
-        }
-        std::cout << fmt::format("{:>9} {:>12.6f} {:>10.2e} {:>8.5f} {:>4}  [{:>8.4f}, {:>8.4f}]  {:>11} {:>8}\n",
-                                 c.name, c.value, c.standardError, c.rSquared, c.points, c.rangeMin, c.rangeMax,
-                                 refText, diff);
-        j.push_back({{"name", c.name},
-                     {"value", c.value},
-                     {"stderr", c.standardError},
-                     {"r_squared", c.rSquared},
-                     {"points", c.points},
-                     {"range", {c.rangeMin, c.rangeMax}},
-                     {"model", c.model}});
-      }
-      if (ref) std::cout << "diff: |manta| relative to |reference|, both on L = " << fitLength << " m\n";
-      if (!fitJson.empty()) {
-        nlohmann::json doc{{"source", fitCsv}, {"length_m", fitLength}, {"coefficients", j}};
-        co::writeFileAtomic(fitJson, doc.dump(2) + "\n");
-      }
+      printFits(fitted, fitReference, fitLength, fitCsv, fitJson);
       return 0;
     }
     if (*geo) return runGeometry(geoFile, geoPanels, geoStl, geoBinary, geoSvg, geoJson, geoSections, geoStrips);
