@@ -281,6 +281,17 @@ int main(int argc, char** argv) {
   conv->add_option("--origin", convOrigin, "new moment origin, distance aft of the nose [m]");
   conv->add_option("--out", convOut, "output JSON file")->required();
 
+  std::string runFile, runOut, runDb;
+  int runPanels = 4000;
+  auto* run = app.add_subcommand(
+      "run", "the whole pipeline on the embedded solver: captive tests, fits, coefficient set, stability, turn");
+  run->add_option("VEHICLE", runFile, "vehicle TOML file (with a [simulation] base_set)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("--out", runOut, "output folder (default out/<vehicle file name>)");
+  run->add_option("--panels", runPanels, "target panel count")->capture_default_str();
+  run->add_option("--db", runDb, "coefficient database (default OUT/manta.db)");
+
   std::string cmpSet, cmpRef;
   auto* cmp = app.add_subcommand("compare", "two coefficient sets side by side, on the first one's length and origin");
   cmp->add_option("SET", cmpSet, "coefficient-set JSON file")->required()->check(CLI::ExistingFile);
@@ -438,6 +449,82 @@ int main(int argc, char** argv) {
       std::cout << fmt::format("{} runs in {:.2f} s wall\n", results.size(),
                                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       return 0;
+    }
+    if (*run) {
+      namespace cfd = manta::cfd;
+      const auto t0 = std::chrono::steady_clock::now();
+      const cfd::VehicleFile vf = cfd::readVehicleFile(runFile);
+      if (vf.simulation.baseSet.empty())
+        throw co::InputError(runFile, "simulation.base_set",
+                             "manta run needs a base coefficient set for the mass properties, propulsion and control "
+                             "limits");
+      const fs::path out = runOut.empty() ? fs::path("out") / fs::path(runFile).stem() : fs::path(runOut);
+      fs::create_directories(out);
+      const fs::path dbFile = runDb.empty() ? out / "manta.db" : fs::path(runDb);
+      // 1. Captive tests (panel method), through the database.
+      cfd::PanelCaptiveOptions opt;
+      opt.mesh = cfd::MeshOptions::forPanelCount(vf.vehicle, runPanels);
+      auto solver = cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
+      std::ifstream vin(runFile);
+      const std::string vehicleText((std::istreambuf_iterator<char>(vin)), std::istreambuf_iterator<char>());
+      const auto& m = opt.mesh;
+      const std::string settings = fmt::format(
+          "panel; mesh {} {} {} {} conforming={}; deflection=linearised; friction={} hull_crossflow={} "
+          "appendage_crossflow={}; rho={} nu={} L={} origin={}",
+          m.hullAxial, m.hullCircumferential, m.wingChordwise, m.wingSpanwise, m.conformingRoots, opt.friction,
+          opt.hullCrossFlow, opt.appendageCrossFlow, vf.reference.rho, vf.reference.nu, vf.reference.length,
+          vf.reference.originAftOfNose);
+      co::Database db(dbFile);
+      const cfd::CaptiveStore store{&db, db.campaign(vf.vehicle.name, co::fingerprint(vehicleText), "panel", settings)};
+      std::cout << fmt::format("[1/4] {}: seed captive-test matrix, embedded panel solver, L = {} m, origin {} m\n",
+                               vf.vehicle.name, vf.reference.length, vf.reference.originAftOfNose);
+      int served = 0;
+      const auto results =
+          cfd::runMatrix(*solver, cfd::seedMatrix(), vf.reference, out / "captive.csv", store, &served);
+      std::cout << fmt::format("      {} runs ({} from {}), {} panels\n", results.size(), served, dbFile.string(),
+                               results.empty() ? 0 : results.front().panels);
+      // 2. Fits.
+      std::cout << "[2/4] coefficient fits (Ceres, standard errors):\n";
+      co::ExtractionOptions eo;
+      eo.length = vf.reference.length;
+      const auto fitted = co::extractCoefficients(cfd::toForceTable(results, runFile), eo);
+      printFits(fitted, vf.simulation.referenceSet.string(), vf.reference.length, runFile,
+                (out / "coefficients.json").string());
+      db.insertFit(store.campaign, fitted, "manta run: seed extraction rules");
+      // 3. The coefficient set: the base set on this reference, with the fits and added masses.
+      co::CoefficientSet base = co::readCoefficientSet(vf.simulation.baseSet);
+      if (std::abs(base.reference.originAftOfNose - vf.reference.originAftOfNose) > 1e-9)
+        base = co::withOrigin(base, vf.reference.originAftOfNose);
+      if (std::abs(base.reference.length - vf.reference.length) > 1e-9)
+        base = co::withReferenceLength(base, vf.reference.length, "L");
+      const auto M = *solver->addedMass();
+      const auto P = cfd::addedMassPrime(M, vf.reference.rho, vf.reference.length);
+      double A[6][6];
+      for (int i = 0; i < 6; ++i)
+        for (int k = 0; k < 6; ++k) A[i][k] = P(i, k);
+      co::CoefficientSet set =
+          co::assembleSet(base, fitted, A, fmt::format("manta panel solver ({} panels)", results.front().panels));
+      set.configuration = vf.vehicle.name + ": hydrodynamic coefficients from the manta panel solver, mass " +
+                          "properties, propulsion and control limits from " + vf.simulation.baseSet.filename().string();
+      const fs::path setFile = out / "set.json";
+      co::writeCoefficientSet(set, setFile);
+      std::cout << fmt::format("[3/4] coefficient set {} (mass properties, propulsion, controls from {})\n",
+                               setFile.string(), vf.simulation.baseSet.string());
+      // 4. Stability and the turning circle.
+      std::cout << "[4/4] stability indices and turning circle\n";
+      CommonArgs ca;
+      ca.set = setFile.string();
+      ca.speed = vf.simulation.speed;
+      ca.duration = vf.simulation.duration;
+      ca.out = out.string();
+      int rc = runCase(toCase(ca, "stability"));
+      Case turn = toCase(ca, "turn");
+      turn.rudderDeg = vf.simulation.rudderDeg;
+      rc = std::max(rc, runCase(turn));
+      std::cout << fmt::format("manta run: {:.1f} s wall; outputs in {}\n",
+                               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                               out.string());
+      return rc;
     }
     if (*cmp) {
       const co::CoefficientSet a = co::readCoefficientSet(cmpSet);

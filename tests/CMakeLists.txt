@@ -67,3 +67,9 @@ add_test(NAME cli_captive_resume_after_kill COMMAND sh -c "rm -f resume.db resum
 # and another origin agrees to the last digit.
 add_test(NAME cli_compare_round_trip COMMAND sh -c "$<TARGET_FILE:manta> convert ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json --length 4.356 --length-name L_OA --out moved.json > /dev/null && $<TARGET_FILE:manta> compare ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json moved.json | grep -E '^ +Nv ' | grep -q '[+-]0.0 %'"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The pipeline: vehicle file -> captive tests -> fits -> coefficient set -> stability and turn.
+add_test(NAME cli_run_pipeline_aff8 COMMAND sh -c "rm -rf run_aff8 && $<TARGET_FILE:manta> run ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --panels 1500 --out run_aff8 > run_aff8.log 2>&1 && grep -q 'G_h = ' run_aff8.log && grep -q 'tactical diameter' run_aff8.log && test -s run_aff8/set.json && test -s run_aff8/turning_circle.json && test -s run_aff8/stability.json && test $(wc -l < run_aff8/captive.csv) -eq 55"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME cli_run_needs_base_set COMMAND sh -c "printf '[vehicle]\\npreset = \"AFF-1\"\\n' > nobase.toml && ! $<TARGET_FILE:manta> run nobase.toml --out run_nobase 2> run_nobase.err; grep -q 'nobase.toml: simulation.base_set: manta run needs' run_nobase.err"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -29,7 +29,7 @@ VehicleFile readVehicleFile(const std::filesystem::path& path) {
   const std::string file = path.string();
   const toml::table doc = manta::coefficients::parseTomlFile(path);
   Table top(&doc, file, "");
-  top.allowOnly({"vehicle", "hull", "appendage", "controls", "mesh", "reference"});
+  top.allowOnly({"vehicle", "hull", "appendage", "controls", "mesh", "reference", "simulation"});
   VehicleFile out;
   Vehicle& v = out.vehicle;
   Table veh = top.child("vehicle");
@@ -134,6 +134,26 @@ VehicleFile readVehicleFile(const std::filesystem::path& path) {
   if (!(R.length > 0)) ref.fail("length", "must be positive [m]");
   if (R.originAftOfNose < 0 || R.originAftOfNose > v.hull->length())
     ref.fail("origin_aft_of_nose", "must lie on the hull [m]");
+
+  Table sim = top.child("simulation");
+  sim.allowOnly({"base_set", "reference_set", "speed", "rudder_deg", "duration"});
+  auto setPath = [&](const char* key) {
+    const std::string p = sim.string(key, "");
+    if (p.empty()) return std::filesystem::path();
+    // Relative to the vehicle file.
+    const std::filesystem::path f =
+        std::filesystem::path(p).is_absolute() ? std::filesystem::path(p) : path.parent_path() / p;
+    if (!std::filesystem::exists(f)) sim.fail(key, "file " + f.string() + " does not exist");
+    return f;
+  };
+  out.simulation.baseSet = setPath("base_set");
+  out.simulation.referenceSet = setPath("reference_set");
+  out.simulation.speed = sim.number("speed", 0.0);
+  out.simulation.rudderDeg = sim.number("rudder_deg", 20.0);
+  out.simulation.duration = sim.number("duration", 600.0);
+  if (out.simulation.speed < 0) sim.fail("speed", "must be positive [m/s] (or absent)");
+  if (std::abs(out.simulation.rudderDeg) > 45) sim.fail("rudder_deg", "beyond ±45 degrees");
+  if (!(out.simulation.duration > 0)) sim.fail("duration", "must be positive [s]");
 
   Table m = top.child("mesh");
   m.allowOnly({"axial", "circumferential", "chordwise", "spanwise"});

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/coefficients/terms.hpp"
 
 namespace manta::coefficients {
 
@@ -164,6 +165,47 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
     out.push_back({"Xuu", f["Xuu"], f.errorOf("Xuu"), f.rSquared, f.points, 1.0, 1.0, "X' = Xuu u'^2 (straight tows)"});
   }
   return out;
+}
+
+}  // namespace manta::coefficients
+
+namespace manta::coefficients {
+
+CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedCoefficient>& fitted,
+                           const double (&A)[6][6], const std::string& source) {
+  CoefficientSet s = base;
+  const bool strips = !base.strips.empty();
+  int taken = 0;
+  for (const auto& c : fitted) {
+    if (!findTerm(c.name)) continue;  // fit-only companions (e.g. Ydr|dr|) are not catalogue terms
+    if (strips && c.name.find('|') != std::string::npos) continue;
+    s.set(c.name, c.value, source + ": Ceres fit, " + c.model);
+    s.coefficients[c.name].stderr_ = c.standardError;
+    ++taken;
+  }
+  // Added masses: X'_i of acceleration j' is −m'_ij (the non-circulatory panel solution).
+  const std::pair<const char*, std::pair<int, int>> added[] = {
+      {"Xudot", {0, 0}}, {"Yvdot", {1, 1}}, {"Zwdot", {2, 2}}, {"Kpdot", {3, 3}}, {"Mqdot", {4, 4}},
+      {"Nrdot", {5, 5}}, {"Yrdot", {1, 5}}, {"Nvdot", {5, 1}}, {"Zqdot", {2, 4}}, {"Mwdot", {4, 2}}};
+  for (const auto& [key, ij] : added) {
+    if (!findTerm(key)) continue;
+    s.set(key, -A[ij.first][ij.second], source + ": panel-method added mass");
+    s.coefficients[key].stderr_.reset();
+    ++taken;
+  }
+  // Estimates of the base that a computed value replaced are no longer estimates.
+  std::erase_if(s.estimates, [&](const Estimate& e) {
+    const std::string key = e.key.rfind("coefficients.", 0) == 0 ? e.key.substr(13) : e.key;
+    const auto it = s.coefficients.find(key);
+    return it != s.coefficients.end() && it->second.source.rfind(source, 0) == 0;
+  });
+  s.description = base.description + " | hydrodynamic coefficients from " + source;
+  s.notes.push_back(std::to_string(taken) + " coefficients from " + source +
+                    " (fitted linear terms and panel added masses); the rest, the mass properties, propulsion, "
+                    "control limits" +
+                    std::string(strips ? " and hull cross-flow strips" : "") + " from the base set " + base.sourceFile);
+  s.validate();
+  return s;
 }
 
 }  // namespace manta::coefficients

@@ -150,3 +150,30 @@ TEST(Extraction, BadTablesAreRefused) {
     EXPECT_TRUE(std::regex_search(e.what(), std::regex("few.csv: drift: 2 runs are too few"))) << e.what();
   }
 }
+
+// The simulator-ready set: fitted linear terms and panel added masses replace the base's,
+// quadratic terms stay with the base's cross-flow strips, fit-only companions are dropped,
+// and replaced estimates are no longer listed as estimates.
+TEST(Extraction, AssembledSetTakesTheFitsAndKeepsTheRest) {
+  const CoefficientSet base = readCoefficientSet(std::string(MANTA_SOURCE_DIR) + "/data/vehicles/suboff_roddy1990.json");
+  ASSERT_FALSE(base.strips.empty());
+  const std::vector<FittedCoefficient> fitted = {{"Yv", -0.0306, 5e-5, 1, 15, -0.24, 0.24, "Y' = ..."},
+                                                 {"Yv|v|", -0.084, 2e-4, 1, 15, -0.24, 0.24, "Y' = ..."},
+                                                 {"Ydr|dr|", 0.002, 1e-4, 1, 5, -0.17, 0.17, "Y' = ..."}};
+  double A[6][6] = {};
+  A[0][0] = 0.0007;
+  A[1][1] = 0.0183;
+  A[1][5] = A[5][1] = 0.00006;
+  const CoefficientSet s = assembleSet(base, fitted, A, "test solver");
+  EXPECT_DOUBLE_EQ(s.get("Yv"), -0.0306);
+  EXPECT_DOUBLE_EQ(s.get("Yv|v|"), base.get("Yv|v|"));  // left to the strips' model
+  EXPECT_FALSE(s.has("Ydr|dr|"));
+  EXPECT_DOUBLE_EQ(s.get("Xudot"), -0.0007);
+  EXPECT_DOUBLE_EQ(s.get("Yvdot"), -0.0183);
+  EXPECT_DOUBLE_EQ(s.get("Yrdot"), -0.00006);
+  EXPECT_DOUBLE_EQ(s.get("Nv"), base.get("Nv"));  // not fitted: the base's value
+  EXPECT_EQ(s.mass.mass, base.mass.mass);
+  EXPECT_EQ(s.coefficients.at("Yv").source.rfind("test solver", 0), 0u);
+  for (const auto& e : s.estimates) EXPECT_NE(e.key, "coefficients.Xudot");
+  EXPECT_EQ(s.estimates.size(), base.estimates.size() - 2);  // Xudot and Kpdot were estimates
+}

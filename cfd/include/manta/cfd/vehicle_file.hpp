@@ -13,6 +13,14 @@ struct VehicleFile {
   Vehicle vehicle;
   MeshOptions mesh;
   CaptiveReference reference;  ///< [reference]: rho, nu, length, origin_aft_of_nose
+  /// [simulation]: what `manta run` needs beyond the hydrodynamics.
+  struct Simulation {
+    std::filesystem::path baseSet;       ///< coefficient set with mass properties, propulsion, control limits
+    std::filesystem::path referenceSet;  ///< coefficient set to compare the fits with (optional)
+    double speed = 0;                    ///< approach speed [m/s] (0: the base set's reference speed)
+    double rudderDeg = 20;               ///< turning-circle rudder angle [deg]
+    double duration = 600;               ///< turning-circle duration after execute [s]
+  } simulation;
 };
 
 VehicleFile readVehicleFile(const std::filesystem::path& file);

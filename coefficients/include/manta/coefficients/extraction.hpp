@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "manta/coefficients/coefficient_set.hpp"
 #include "manta/coefficients/fit.hpp"
 
 namespace manta::coefficients {
@@ -64,5 +65,18 @@ struct ExtractionOptions {
 /// Fits every coefficient the table has data for (a test absent from the table is skipped).
 /// Throws InputError (file = table source) when a test has too few points for its model.
 std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, const ExtractionOptions& options);
+
+}  // namespace manta::coefficients
+
+namespace manta::coefficients {
+
+/// A simulator-ready set from a base set (mass properties, propulsion, control limits, hull
+/// cross-flow strips and any coefficient not measured) and the captive-test results: the
+/// fitted linear coefficients and the added masses (prime, about the base's origin and on its
+/// length: convert the base first) replace the base's. Quadratic terms (v|v| …) are not taken
+/// when the base carries cross-flow strips, which already model them. Each replaced value's
+/// source names `source`; the set's notes say what came from where.
+CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedCoefficient>& fitted,
+                           const double (&addedMassPrime)[6][6], const std::string& source);
 
 }  // namespace manta::coefficients
