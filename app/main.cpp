@@ -337,6 +337,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"linearised", "geometry"}));
   cap->add_option("--db", capDb, "coefficient database (SQLite): runs stored as they finish, finished runs reused");
   bool capFit = false;
+  std::string capMatrix;
+  cap->add_option("--matrix", capMatrix, "test matrix (TOML, [[run]] tables; default: the seed's Table 2)")
+      ->check(CLI::ExistingFile);
   std::string capReference;
   cap->add_flag("--fit", capFit, "fit the coefficients (Ceres) and store the fit in the database");
   cap->add_option("--reference", capReference, "coefficient set to compare the fit with")->check(CLI::ExistingFile);
@@ -380,7 +383,7 @@ int main(int argc, char** argv) {
       opt.deflection = capDeflection == "geometry" ? cfd::DeflectionModel::Geometry : cfd::DeflectionModel::Linearised;
       const auto t0 = std::chrono::steady_clock::now();
       auto solver = cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
-      const auto matrix = cfd::seedMatrix();
+      const auto matrix = capMatrix.empty() ? cfd::seedMatrix() : cfd::readCaptiveMatrix(capMatrix);
       std::cout << fmt::format("{}: {} captive tests, L = {} m, origin {} m aft of the nose\n", vf.vehicle.name,
                                matrix.size(), vf.reference.length, vf.reference.originAftOfNose);
       std::unique_ptr<co::Database> db;

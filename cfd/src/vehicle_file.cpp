@@ -169,4 +169,64 @@ VehicleFile readVehicleFile(const std::filesystem::path& path) {
   return out;
 }
 
+std::vector<CaptiveCondition> readCaptiveMatrix(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const toml::table doc = manta::coefficients::parseTomlFile(path);
+  Table top(&doc, file, "");
+  top.allowOnly({"run"});
+  const toml::array* runs = doc.contains("run") ? doc["run"].as_array() : nullptr;
+  if (!runs || runs->empty()) top.fail("run", "expected one or more [[run]] tables");
+  // The quantity each test sweeps.
+  const std::pair<const char*, const char*> swept[] = {{"straight", ""},
+                                                       {"drift", "drift_deg"},
+                                                       {"incidence", "incidence_deg"},
+                                                       {"arm_yaw", "arm_radius_m"},
+                                                       {"arm_pitch", "arm_radius_m"},
+                                                       {"rudder", "rudder_deg"},
+                                                       {"stern_planes", "stern_planes_deg"}};
+  std::vector<CaptiveCondition> out;
+  for (std::size_t i = 0; i < runs->size(); ++i) {
+    const toml::table* t = (*runs)[i].as_table();
+    if (!t) top.fail("run[" + std::to_string(i) + "]", "expected a table");
+    Table r(t, file, "run[" + std::to_string(i) + "]");
+    const std::string test = r.string("test", "");
+    const char* key = nullptr;
+    for (const auto& [name, k] : swept)
+      if (test == name) key = k;
+    if (!key)
+      r.fail("test", "\"" + test +
+                         "\" is not one of straight, drift, incidence, arm_yaw, arm_pitch, rudder, "
+                         "stern_planes");
+    if (*key)
+      r.allowOnly({"test", "speed", key});
+    else
+      r.allowOnly({"test", "speed"});
+    auto values = [&](const char* k) {
+      if (!r.has(k)) r.fail(k, "missing (required)");
+      return (*t)[k].is_array() ? r.numbers(k) : std::vector<double>{r.number(k)};
+    };
+    const auto speeds = values("speed");
+    const auto sweep = *key ? values(key) : std::vector<double>{0.0};
+    for (double U : speeds) {
+      if (!(U > 0)) r.fail("speed", "must be positive [m/s]");
+      for (double x : sweep) {
+        CaptiveCondition c{test, U};
+        const std::string k = key;
+        if (k == "drift_deg") c.drift = x * kDeg;
+        if (k == "incidence_deg") c.incidence = x * kDeg;
+        if (k == "rudder_deg") c.rudder = x * kDeg;
+        if (k == "stern_planes_deg") c.sternPlanes = x * kDeg;
+        if (k == "arm_radius_m") {
+          if (!(x > 0)) r.fail(k, "must be positive [m]");
+          c.armRadius = x;
+        }
+        if ((k == "drift_deg" || k == "incidence_deg") && std::abs(x) >= 90) r.fail(k, "beyond ±90 degrees");
+        if ((k == "rudder_deg" || k == "stern_planes_deg") && std::abs(x) > 45) r.fail(k, "beyond ±45 degrees");
+        out.push_back(c);
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace manta::cfd

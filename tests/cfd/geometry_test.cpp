@@ -233,3 +233,30 @@ TEST(Geometry, ShippedVehicleFileReads) {
   EXPECT_EQ(q.degeneratePanels, 0);
   EXPECT_NEAR(x.vehicle.wings[0].spanDirection().y(), std::sqrt(0.5), 1e-12);  // 45°: upper starboard
 }
+
+// A user-written test matrix expands its arrays, one run per value; bad entries name the run
+// and the key.
+TEST(Geometry, CaptiveMatrixFromToml) {
+  const auto m = readCaptiveMatrix(manta::test::sourcePath("data/matrices/drift_coarse.toml"));
+  ASSERT_EQ(m.size(), 8u);
+  EXPECT_EQ(m[0].test, "straight");
+  EXPECT_EQ(m[1].test, "drift");
+  EXPECT_NEAR(m[1].drift, -8 * M_PI / 180, 1e-15);
+  EXPECT_DOUBLE_EQ(m[7].speed, 3.0);
+  auto refuses = [](const std::string& text, const std::string& pattern) {
+    const std::string f = testing::TempDir() + "/matrix_bad.toml";
+    std::ofstream(f) << text;
+    try {
+      readCaptiveMatrix(f);
+      ADD_FAILURE() << text << " accepted";
+    } catch (const manta::coefficients::InputError& e) {
+      EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
+    }
+  };
+  refuses("[[run]]\ntest = \"spin\"\nspeed = 3\n", "matrix_bad.toml: run\\[0\\]\\.test: \"spin\" is not one of");
+  refuses("[[run]]\ntest = \"drift\"\nspeed = 3\nincidence_deg = 2\n", "run\\[0\\]\\.incidence_deg: unknown key");
+  refuses("[[run]]\ntest = \"arm_yaw\"\nspeed = 3\narm_radius_m = [10, -2]\n",
+          "run\\[0\\]\\.arm_radius_m: must be positive");
+  refuses("[[run]]\ntest = \"drift\"\nspeed = 3\n", "run\\[0\\]\\.drift_deg: missing");
+  refuses("title = 1\n", "matrix_bad.toml: title: unknown key");
+}

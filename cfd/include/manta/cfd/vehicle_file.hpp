@@ -25,4 +25,13 @@ struct VehicleFile {
 
 VehicleFile readVehicleFile(const std::filesystem::path& file);
 
+/// A captive-test matrix written by the user (TOML): one [[run]] table per sweep,
+///   [[run]]
+///   test = "drift"          # straight | drift | incidence | arm_yaw | arm_pitch | rudder | stern_planes
+///   speed = 3.0             # [m/s], a number or an array (one run per value)
+///   drift_deg = [-4, 0, 4]  # the swept quantity of the test, a number or an array:
+///                           # drift_deg, incidence_deg, arm_radius_m, rudder_deg, stern_planes_deg
+/// Errors name the file, the run and the key (InputError).
+std::vector<CaptiveCondition> readCaptiveMatrix(const std::filesystem::path& file);
+
 }  // namespace manta::cfd
