@@ -193,6 +193,47 @@ Case toCase(const CommonArgs& a, const std::string& type) {
 
 }  // namespace
 
+// The campaign of a panel-solver batch in the database: the vehicle file's text (geometry and
+// reference) and every solver setting that changes the results.
+static std::int64_t panelCampaign(manta::coefficients::Database& db, const std::string& vehicleFile,
+                                  const manta::cfd::VehicleFile& vf, const manta::cfd::PanelCaptiveOptions& opt) {
+  std::ifstream vin(vehicleFile);
+  const std::string vehicleText((std::istreambuf_iterator<char>(vin)), std::istreambuf_iterator<char>());
+  const auto& m = opt.mesh;
+  const std::string settings = fmt::format(
+      "panel; mesh {} {} {} {} conforming={}; deflection={}; friction={} hull_crossflow={} "
+      "appendage_crossflow={}; rho={} nu={} L={} origin={}",
+      m.hullAxial, m.hullCircumferential, m.wingChordwise, m.wingSpanwise, m.conformingRoots,
+      opt.deflection == manta::cfd::DeflectionModel::Geometry ? "geometry" : "linearised", opt.friction,
+      opt.hullCrossFlow, opt.appendageCrossFlow, vf.reference.rho, vf.reference.nu, vf.reference.length,
+      vf.reference.originAftOfNose);
+  return db.campaign(vf.vehicle.name, manta::coefficients::fingerprint(vehicleText), "panel", settings);
+}
+
+// The simulator-ready set: the vehicle file's base set on its reference, with the fits and the
+// solver's added masses.
+static manta::coefficients::CoefficientSet panelSet(const std::string& vehicleFile, const manta::cfd::VehicleFile& vf,
+                                                    const std::vector<manta::coefficients::FittedCoefficient>& fitted,
+                                                    manta::cfd::CaptiveSolver& solver, int panels) {
+  namespace co = manta::coefficients;
+  if (vf.simulation.baseSet.empty())
+    throw co::InputError(vehicleFile, "simulation.base_set",
+                         "a coefficient set needs a base set for the mass properties, propulsion and control limits");
+  co::CoefficientSet base = co::readCoefficientSet(vf.simulation.baseSet);
+  if (std::abs(base.reference.originAftOfNose - vf.reference.originAftOfNose) > 1e-9)
+    base = co::withOrigin(base, vf.reference.originAftOfNose);
+  if (std::abs(base.reference.length - vf.reference.length) > 1e-9)
+    base = co::withReferenceLength(base, vf.reference.length, "L");
+  const auto P = manta::cfd::addedMassPrime(*solver.addedMass(), vf.reference.rho, vf.reference.length);
+  double A[6][6];
+  for (int i = 0; i < 6; ++i)
+    for (int k = 0; k < 6; ++k) A[i][k] = P(i, k);
+  co::CoefficientSet set = co::assembleSet(base, fitted, A, fmt::format("manta panel solver ({} panels)", panels));
+  set.configuration = vf.vehicle.name + ": hydrodynamic coefficients from the manta panel solver, mass " +
+                      "properties, propulsion and control limits from " + vf.simulation.baseSet.filename().string();
+  return set;
+}
+
 // The fitted coefficients as a table (next to a reference set on the same length, if given)
 // and, if `json` is not empty, as a JSON file.
 static void printFits(const std::vector<manta::coefficients::FittedCoefficient>& fitted, const std::string& reference,
@@ -292,6 +333,19 @@ int main(int argc, char** argv) {
   run->add_option("--panels", runPanels, "target panel count")->capture_default_str();
   run->add_option("--db", runDb, "coefficient database (default OUT/manta.db)");
 
+  std::string coefFile, coefDb, coefOut;
+  int coefPanels = 4000;
+  auto* coef = app.add_subcommand(
+      "coefficients", "export a simulator-ready coefficient set from the captive runs stored in the database");
+  coef->add_option("VEHICLE", coefFile, "vehicle TOML file (with a [simulation] base_set)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  coef->add_option("--db", coefDb, "coefficient database with the runs (manta captive --db / manta run)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  coef->add_option("--out", coefOut, "coefficient-set JSON file to write")->required();
+  coef->add_option("--panels", coefPanels, "panel count the runs were made with")->capture_default_str();
+
   std::string cmpSet, cmpRef;
   auto* cmp = app.add_subcommand("compare", "two coefficient sets side by side, on the first one's length and origin");
   cmp->add_option("SET", cmpSet, "coefficient-set JSON file")->required()->check(CLI::ExistingFile);
@@ -389,18 +443,8 @@ int main(int argc, char** argv) {
       std::unique_ptr<co::Database> db;
       cfd::CaptiveStore store;
       if (!capDb.empty()) {
-        // The campaign: this vehicle file's geometry and reference, this mesh, this solver setting.
-        std::ifstream vin(capFile);
-        const std::string vehicleText((std::istreambuf_iterator<char>(vin)), std::istreambuf_iterator<char>());
-        const auto& m = opt.mesh;
-        const std::string settings = fmt::format(
-            "panel; mesh {} {} {} {} conforming={}; deflection={}; friction={} hull_crossflow={} "
-            "appendage_crossflow={}; rho={} nu={} L={} origin={}",
-            m.hullAxial, m.hullCircumferential, m.wingChordwise, m.wingSpanwise, m.conformingRoots, capDeflection,
-            opt.friction, opt.hullCrossFlow, opt.appendageCrossFlow, vf.reference.rho, vf.reference.nu,
-            vf.reference.length, vf.reference.originAftOfNose);
         db = std::make_unique<co::Database>(capDb);
-        store = {db.get(), db->campaign(vf.vehicle.name, co::fingerprint(vehicleText), "panel", settings)};
+        store = {db.get(), panelCampaign(*db, capFile, vf, opt)};
       }
       int served = 0;
       const auto results =
@@ -468,17 +512,8 @@ int main(int argc, char** argv) {
       cfd::PanelCaptiveOptions opt;
       opt.mesh = cfd::MeshOptions::forPanelCount(vf.vehicle, runPanels);
       auto solver = cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
-      std::ifstream vin(runFile);
-      const std::string vehicleText((std::istreambuf_iterator<char>(vin)), std::istreambuf_iterator<char>());
-      const auto& m = opt.mesh;
-      const std::string settings = fmt::format(
-          "panel; mesh {} {} {} {} conforming={}; deflection=linearised; friction={} hull_crossflow={} "
-          "appendage_crossflow={}; rho={} nu={} L={} origin={}",
-          m.hullAxial, m.hullCircumferential, m.wingChordwise, m.wingSpanwise, m.conformingRoots, opt.friction,
-          opt.hullCrossFlow, opt.appendageCrossFlow, vf.reference.rho, vf.reference.nu, vf.reference.length,
-          vf.reference.originAftOfNose);
       co::Database db(dbFile);
-      const cfd::CaptiveStore store{&db, db.campaign(vf.vehicle.name, co::fingerprint(vehicleText), "panel", settings)};
+      const cfd::CaptiveStore store{&db, panelCampaign(db, runFile, vf, opt)};
       std::cout << fmt::format("[1/4] {}: seed captive-test matrix, embedded panel solver, L = {} m, origin {} m\n",
                                vf.vehicle.name, vf.reference.length, vf.reference.originAftOfNose);
       int served = 0;
@@ -495,20 +530,7 @@ int main(int argc, char** argv) {
                 (out / "coefficients.json").string());
       db.insertFit(store.campaign, fitted, "manta run: seed extraction rules");
       // 3. The coefficient set: the base set on this reference, with the fits and added masses.
-      co::CoefficientSet base = co::readCoefficientSet(vf.simulation.baseSet);
-      if (std::abs(base.reference.originAftOfNose - vf.reference.originAftOfNose) > 1e-9)
-        base = co::withOrigin(base, vf.reference.originAftOfNose);
-      if (std::abs(base.reference.length - vf.reference.length) > 1e-9)
-        base = co::withReferenceLength(base, vf.reference.length, "L");
-      const auto M = *solver->addedMass();
-      const auto P = cfd::addedMassPrime(M, vf.reference.rho, vf.reference.length);
-      double A[6][6];
-      for (int i = 0; i < 6; ++i)
-        for (int k = 0; k < 6; ++k) A[i][k] = P(i, k);
-      co::CoefficientSet set =
-          co::assembleSet(base, fitted, A, fmt::format("manta panel solver ({} panels)", results.front().panels));
-      set.configuration = vf.vehicle.name + ": hydrodynamic coefficients from the manta panel solver, mass " +
-                          "properties, propulsion and control limits from " + vf.simulation.baseSet.filename().string();
+      const co::CoefficientSet set = panelSet(runFile, vf, fitted, *solver, results.front().panels);
       const fs::path setFile = out / "set.json";
       co::writeCoefficientSet(set, setFile);
       std::cout << fmt::format("[3/4] coefficient set {} (mass properties, propulsion, controls from {})\n",
@@ -528,6 +550,32 @@ int main(int argc, char** argv) {
                                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                                out.string());
       return rc;
+    }
+    if (*coef) {
+      namespace cfd = manta::cfd;
+      const cfd::VehicleFile vf = cfd::readVehicleFile(coefFile);
+      cfd::PanelCaptiveOptions opt;
+      opt.mesh = cfd::MeshOptions::forPanelCount(vf.vehicle, coefPanels);
+      co::Database db(coefDb);
+      const auto campaign = panelCampaign(db, coefFile, vf, opt);
+      const auto stored = db.runs(campaign);
+      if (stored.empty())
+        throw co::InputError(coefDb, "runs",
+                             "no runs of " + coefFile + " with these solver settings (--panels " +
+                                 std::to_string(coefPanels) + "); run manta captive --db or manta run first");
+      co::ForceTable table;
+      table.source = coefDb;
+      for (const auto& r : stored) table.rows.push_back(r.row);
+      co::ExtractionOptions eo;
+      eo.length = vf.reference.length;
+      const auto fitted = co::extractCoefficients(table, eo);
+      const auto fitId = db.insertFit(campaign, fitted, "manta coefficients: seed extraction rules");
+      auto solver = cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);  // for the added masses
+      const co::CoefficientSet set = panelSet(coefFile, vf, fitted, *solver, stored.front().panels);
+      co::writeCoefficientSet(set, coefOut);
+      std::cout << fmt::format("wrote {}: {} runs of campaign {} fitted (fit {}), added masses from {} panels\n",
+                               coefOut, stored.size(), campaign, fitId, stored.front().panels);
+      return 0;
     }
     if (*cmp) {
       const co::CoefficientSet a = co::readCoefficientSet(cmpSet);

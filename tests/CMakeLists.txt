@@ -69,7 +69,7 @@ add_test(NAME cli_compare_round_trip COMMAND sh -c "$<TARGET_FILE:manta> convert
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # The pipeline: vehicle file -> captive tests -> fits -> coefficient set -> stability and turn.
-add_test(NAME cli_run_pipeline_aff8 COMMAND sh -c "rm -rf run_aff8 && $<TARGET_FILE:manta> run ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --panels 1500 --out run_aff8 > run_aff8.log 2>&1 && grep -q 'G_h = ' run_aff8.log && grep -q 'tactical diameter' run_aff8.log && test -s run_aff8/set.json && test -s run_aff8/turning_circle.json && test -s run_aff8/stability.json && test $(wc -l < run_aff8/captive.csv) -eq 55"
+add_test(NAME cli_run_pipeline_aff8 COMMAND sh -c "rm -rf run_aff8 && $<TARGET_FILE:manta> run ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --panels 1500 --out run_aff8 > run_aff8.log 2>&1 && grep -q 'G_h = ' run_aff8.log && grep -q 'tactical diameter' run_aff8.log && test -s run_aff8/set.json && test -s run_aff8/turning_circle.json && test -s run_aff8/stability.json && test $(wc -l < run_aff8/captive.csv) -eq 55 && $<TARGET_FILE:manta> coefficients ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --db run_aff8/manta.db --panels 1500 --out run_aff8/exported.json > /dev/null && $<TARGET_FILE:manta> compare run_aff8/exported.json run_aff8/set.json | grep -E '^ +Yv ' | grep -q '[+-]0.0 %'"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME cli_run_needs_base_set COMMAND sh -c "printf '[vehicle]\\npreset = \"AFF-1\"\\n' > nobase.toml && ! $<TARGET_FILE:manta> run nobase.toml --out run_nobase 2> run_nobase.err; grep -q 'nobase.toml: simulation.base_set: manta run needs' run_nobase.err"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

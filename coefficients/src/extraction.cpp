@@ -51,7 +51,8 @@ ForceTable readForceTable(const std::filesystem::path& csv) {
     if (!col.count(c)) throw InputError(file, c, "column missing from the header");
   ForceTable t;
   t.source = file;
-  std::map<std::string, std::size_t> byCondition;  // condition key -> row index (last wins)
+  std::map<std::string, std::size_t> byCondition;  // condition key -> row index
+  std::vector<int> lineOf;                         // line of each row
   int lineNo = 1;
   while (std::getline(in, line)) {
     ++lineNo;
@@ -94,8 +95,16 @@ ForceTable readForceTable(const std::filesystem::path& csv) {
       key += "," + cells[col[c]];
     const auto it = byCondition.find(key);
     if (it != byCondition.end()) {
-      t.rows[it->second] = r;  // a repeated condition (resumed batch): the last row counts
+      // The same condition again: a batch run twice into one file repeats identical rows, which
+      // count once; a repeat with other loads is an ambiguous table.
+      const ForceRow& first = t.rows[it->second];
+      for (int k = 0; k < 6; ++k)
+        if (std::abs(first.prime[k] - r.prime[k]) > 1e-12 * (std::abs(first.prime[k]) + std::abs(r.prime[k])) + 1e-300)
+          throw InputError(
+              file, where,
+              "duplicate condition (" + key + ") with loads different from line " + std::to_string(lineOf[it->second]));
     } else {
+      lineOf.push_back(lineNo);
       byCondition[key] = t.rows.size();
       t.rows.push_back(r);
     }

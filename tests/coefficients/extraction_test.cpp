@@ -102,15 +102,15 @@ TEST(Extraction, NoisyForcesWithinTwoSigma) {
   EXPECT_LE(arm, int(0.90 * trials)) << arm;
 }
 
-TEST(Extraction, ReadsTheCaptiveCsvAndKeepsTheLastRepeat) {
+TEST(Extraction, ReadsTheCaptiveCsvAndCountsARepeatOnce) {
   const std::string f =
       write("forces.csv", kHeader +
                               "drift,3,2,0,0,0,0,0,0,0,0,0,0,0,-0.001,0.0011,0,0,0,0.0005,100,0.01,panel\n"
-                              "drift,3,2,0,0,0,0,0,0,0,0,0,0,0,-0.001,0.0012,0,0,0,0.0005,100,0.01,panel\n"
-                              "straight,3,0,0,0,0,0,0,0,0,0,0,0,0,-0.001,0,0,0,0,0,100,0.01,panel\n");
+                              "straight,3,0,0,0,0,0,0,0,0,0,0,0,0,-0.001,0,0,0,0,0,100,0.01,panel\n"
+                              "drift,3,2,0,0,0,0,0,0,0,0,0,0,0,-0.001,0.0011,0,0,0,0.0005,100,0.02,panel\n");
   const auto t = readForceTable(f);
   ASSERT_EQ(t.rows.size(), 2u);
-  EXPECT_DOUBLE_EQ(t.rows[0].prime[1], 0.0012);
+  EXPECT_DOUBLE_EQ(t.rows[0].prime[1], 0.0011);
   EXPECT_NEAR(t.rows[0].drift, 2 * kDeg, 1e-15);
 }
 
@@ -132,6 +132,9 @@ TEST(Extraction, BadTablesAreRefused) {
           "nan.csv: line 2, Yp: is not finite");
   refuses(write("word.csv", kHeader + "drift,3,two,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,1,panel\n"),
           "word.csv: line 2, drift_deg: \"two\" is not a number");
+  refuses(write("dup.csv", kHeader + "drift,3,2,0,0,0,0,0,0,0,0,0,0,0,-0.001,0.0011,0,0,0,0.0005,1,1,panel\n" +
+                               "drift,3,2,0,0,0,0,0,0,0,0,0,0,0,-0.001,0.0013,0,0,0,0.0005,1,1,panel\n"),
+          "dup.csv: line 3: duplicate condition .* different from line 2");
   refuses(write("test.csv", kHeader + "spin,3,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,1,panel\n"),
           "test.csv: line 2, test: unknown test");
   // Too few points for a two-term model.
@@ -155,7 +158,8 @@ TEST(Extraction, BadTablesAreRefused) {
 // quadratic terms stay with the base's cross-flow strips, fit-only companions are dropped,
 // and replaced estimates are no longer listed as estimates.
 TEST(Extraction, AssembledSetTakesTheFitsAndKeepsTheRest) {
-  const CoefficientSet base = readCoefficientSet(std::string(MANTA_SOURCE_DIR) + "/data/vehicles/suboff_roddy1990.json");
+  const CoefficientSet base =
+      readCoefficientSet(std::string(MANTA_SOURCE_DIR) + "/data/vehicles/suboff_roddy1990.json");
   ASSERT_FALSE(base.strips.empty());
   const std::vector<FittedCoefficient> fitted = {{"Yv", -0.0306, 5e-5, 1, 15, -0.24, 0.24, "Y' = ..."},
                                                  {"Yv|v|", -0.084, 2e-4, 1, 15, -0.24, 0.24, "Y' = ..."},

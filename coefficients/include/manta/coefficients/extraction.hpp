@@ -40,7 +40,8 @@ struct ForceTable {
 
 /// Reads a captive-test CSV (the columns of manta's captive.csv: test, speed_m_s, drift_deg,
 /// incidence_deg, arm_radius_m, rudder_deg, stern_planes_deg, bow_planes_deg, Xp … Np; other
-/// columns ignored). A condition repeated in the file (a resumed batch) keeps its last row.
+/// columns ignored). A condition repeated with identical loads (a batch run twice into one file)
+/// counts once; repeated with other loads it is an error.
 /// Throws InputError naming the file, the line or column and the fault (missing column, not a
 /// number, NaN, unknown test).
 ForceTable readForceTable(const std::filesystem::path& csv);
