@@ -364,6 +364,8 @@ int main(int argc, char** argv) {
   fit->add_option("--reference", fitReference, "coefficient set to compare with (converted to --length)")
       ->check(CLI::ExistingFile);
   fit->add_flag("--robust", fitRobust, "Huber loss (for noisy data: OpenFOAM runs, tank data)");
+  bool fitJoint = false;
+  fit->add_flag("--joint", fitJoint, "also fit each of Y, N, Z, M jointly over all its tests (sparse Cholesky)");
   fit->add_option("--json", fitJson, "write the fitted coefficients (JSON)");
 
   std::string geoFile, geoStl, geoSvg, geoJson, geoSections;
@@ -609,6 +611,15 @@ int main(int argc, char** argv) {
       std::cout << fmt::format("{}: {} runs, L = {} m; fits by Ceres ({} loss)\n", fitCsv, table.rows.size(), fitLength,
                                fitRobust ? "Huber" : "squared");
       printFits(fitted, fitReference, fitLength, fitCsv, fitJson);
+      if (fitJoint) {
+        std::vector<co::FittedCoefficient> joint;
+        for (char e : {'Y', 'N', 'Z', 'M'}) {
+          const auto j = co::jointFit(table, e, o);
+          joint.insert(joint.end(), j.begin(), j.end());
+        }
+        std::cout << "joint fits, one problem per equation over all its tests (SuiteSparse CHOLMOD):\n";
+        printFits(joint, fitReference, fitLength, fitCsv, "");
+      }
       return 0;
     }
     if (*geo) return runGeometry(geoFile, geoPanels, geoStl, geoBinary, geoSvg, geoJson, geoSections, geoStrips);

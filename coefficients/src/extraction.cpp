@@ -1,5 +1,6 @@
 #include "manta/coefficients/extraction.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -173,6 +174,54 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
     const FitResult f = fitLinear({"Xuu"}, {ones}, xs, o.fit);
     out.push_back({"Xuu", f["Xuu"], f.errorOf("Xuu"), f.rSquared, f.points, 1.0, 1.0, "X' = Xuu u'^2 (straight tows)"});
   }
+  return out;
+}
+
+std::vector<FittedCoefficient> jointFit(const ForceTable& table, char equation, const ExtractionOptions& o) {
+  o.validate();
+  const bool lateral = equation == 'Y' || equation == 'N';
+  if (!lateral && equation != 'Z' && equation != 'M')
+    throw std::invalid_argument("jointFit: equation must be Y, N, Z or M");
+  const int k = equation == 'Y' ? 1 : equation == 'N' ? 5 : equation == 'Z' ? 2 : 4;
+  const std::string E(1, equation);
+  const std::vector<std::string> names =
+      lateral ? std::vector<std::string>{E + "v", E + "r", E + "dr", E + "v|v|", E + "r|r|", E + "dr|dr|"}
+              : std::vector<std::string>{E + "w", E + "q", E + "ds", E + "w|w|", E + "q|q|", E + "ds|ds|"};
+  std::vector<std::vector<double>> cols(6);
+  std::vector<double> y;
+  for (const auto& r : table.rows) {
+    const bool uses = r.test == "straight" ||
+                      (lateral ? (r.test == "drift" || r.test == "arm_yaw" || r.test == "rudder")
+                               : (r.test == "incidence" || r.test == "arm_pitch" || r.test == "stern_planes"));
+    if (!uses) continue;
+    // Motion variables of the run: the velocity angle, the rotation L/R and the deflection.
+    const bool arm = r.test == (lateral ? "arm_yaw" : "arm_pitch");
+    const double x[3] = {lateral ? -std::sin(r.drift) : std::sin(r.incidence),
+                         arm && r.armRadius > 0 ? o.length / r.armRadius : 0.0, lateral ? r.rudder : r.sternPlanes};
+    for (int j = 0; j < 3; ++j) cols[j].push_back(x[j]), cols[j + 3].push_back(x[j] * std::abs(x[j]));
+    y.push_back(r.prime[k]);
+  }
+  // Terms the table does not excite (no yaw-arm runs, say) are left out, not fitted to zero.
+  std::vector<std::string> used;
+  std::vector<std::vector<double>> usedCols;
+  for (std::size_t j = 0; j < names.size(); ++j)
+    if (std::any_of(cols[j].begin(), cols[j].end(), [](double v) { return v != 0; }))
+      used.push_back(names[j]), usedCols.push_back(cols[j]);
+  if (used.empty()) throw InputError(table.source, "joint fit of " + E, "no run excites this equation");
+  FitOptions fo = o.fit;
+  fo.linearSolver = FitOptions::LinearSolver::SparseNormalCholesky;
+  FitResult f;
+  try {
+    f = fitLinear(used, usedCols, y, fo);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(table.source, "joint fit of " + E, e.what());
+  }
+  std::vector<FittedCoefficient> out;
+  for (std::size_t j = 0; j < used.size(); ++j)
+    out.push_back({used[j], f.value[Eigen::Index(j)], f.standardError[Eigen::Index(j)], f.rSquared, f.points,
+                   *std::min_element(usedCols[j].begin(), usedCols[j].end()),
+                   *std::max_element(usedCols[j].begin(), usedCols[j].end()),
+                   "joint " + E + "' over all " + (lateral ? "horizontal" : "vertical") + "-plane tests"});
   return out;
 }
 

@@ -181,3 +181,31 @@ TEST(Extraction, AssembledSetTakesTheFitsAndKeepsTheRest) {
   for (const auto& e : s.estimates) EXPECT_NE(e.key, "coefficients.Xudot");
   EXPECT_EQ(s.estimates.size(), base.estimates.size() - 2);  // Xudot and Kpdot were estimates
 }
+
+// The joint fit of one equation over all its tests gives the test-by-test coefficients on
+// separable data, and recovers the truth from combined runs (drift with rudder) that the
+// test-by-test fits cannot use.
+TEST(Extraction, JointFitOfOneEquation) {
+  ExtractionOptions o;
+  o.length = L;
+  const ForceTable t = synthetic(0.0, 3);
+  const auto joint = jointFit(t, 'Y', o);
+  EXPECT_NEAR(valueOf(joint, "Yv"), -0.0305, 1e-10);
+  EXPECT_NEAR(valueOf(joint, "Yr"), 0.0053, 1e-10);
+  EXPECT_NEAR(valueOf(joint, "Ydr"), 0.0059, 1e-10);
+  ForceTable mixed;
+  mixed.source = "mixed";
+  auto odd = [](double x) { return x * std::abs(x); };
+  for (int d = -8; d <= 8; d += 4)
+    for (int r = -10; r <= 10; r += 5) {
+      ForceRow row{"drift", 3.0, d * kDeg};
+      row.rudder = r * kDeg;
+      const double v = -std::sin(row.drift);
+      row.prime[5] = -0.0149 * v + 0.0033 * odd(v) - 0.0022 * row.rudder - 0.0009 * odd(row.rudder);
+      mixed.rows.push_back(row);
+    }
+  const auto n = jointFit(mixed, 'N', o);
+  EXPECT_NEAR(valueOf(n, "Nv"), -0.0149, 1e-9);
+  EXPECT_NEAR(valueOf(n, "Ndr"), -0.0022, 1e-9);
+  EXPECT_THROW(jointFit(mixed, 'Z', o), InputError);  // nothing excites Z: too few points / rank
+}

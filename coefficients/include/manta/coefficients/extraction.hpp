@@ -67,6 +67,14 @@ struct ExtractionOptions {
 /// Throws InputError (file = table source) when a test has too few points for its model.
 std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, const ExtractionOptions& options);
 
+/// Joint fit of one equation ('Y', 'N', 'Z' or 'M') across every test that excites it: for Y and
+/// N the linear and odd-quadratic terms in v′, r′ and δr over the straight, drift, yaw-arm and
+/// rudder runs together (Z, M: w′, q′, δs over straight, incidence, pitch-arm, stern-plane runs),
+/// solved as one problem with Ceres' sparse normal Cholesky (SuiteSparse CHOLMOD). Runs that
+/// combine motions (drift with rudder, say) enter with all their regressors, which the
+/// test-by-test fits cannot use.
+std::vector<FittedCoefficient> jointFit(const ForceTable& table, char equation, const ExtractionOptions& options);
+
 }  // namespace manta::coefficients
 
 namespace manta::coefficients {
