@@ -365,6 +365,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   fit->add_flag("--robust", fitRobust, "Huber loss (for noisy data: OpenFOAM runs, tank data)");
   bool fitJoint = false;
+  std::string fitForm = "odd-quadratic";
+  fit->add_option("--form", fitForm, "nonlinear term: odd-quadratic (x|x|, Feldman) or cubic (x^3)")
+      ->check(CLI::IsMember({"odd-quadratic", "cubic"}));
   fit->add_flag("--joint", fitJoint, "also fit each of Y, N, Z, M jointly over all its tests (sparse Cholesky)");
   fit->add_option("--json", fitJson, "write the fitted coefficients (JSON)");
 
@@ -602,6 +605,7 @@ int main(int argc, char** argv) {
     if (*fit) {
       co::ExtractionOptions o;
       o.length = fitLength;
+      if (fitForm == "cubic") o.nonlinear = co::ExtractionOptions::Nonlinear::Cubic;
       if (fitRobust) {
         o.fit.loss = co::FitOptions::Loss::Huber;
         o.fit.lossScale = 1e-4;  // prime forces: residuals above 1e-4 count linearly

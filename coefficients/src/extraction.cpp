@@ -139,9 +139,18 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
     // Rotary tests run at one sign of r′ only: the fit goes through the origin (the straight
     // tow has no side force), as the seed prescribes. Static and control sweeps are symmetric.
     (void)throughOrigin;
+    const bool cubic = o.nonlinear == ExtractionOptions::Nonlinear::Cubic;
     std::vector<double> xx;
-    for (double v : x) xx.push_back(v * std::abs(v));
-    for (const auto& [k, linear, quadratic, model] : fits) {
+    for (double v : x) xx.push_back(cubic ? v * v * v : v * std::abs(v));
+    for (const auto& [k, linear, quadraticName, quadraticModel] : fits) {
+      // The cubic form names its term by the tripled variable: Yv|v| -> Yvvv, Ydr|dr| -> Ydrdrdr.
+      std::string quadratic = quadraticName, model = quadraticModel;
+      if (cubic) {
+        const std::string var =
+            quadraticName.substr(quadraticName.find('|') + 1, quadraticName.size() - quadraticName.find('|') - 2);
+        quadratic = linear + var + var;
+        model = model.substr(0, model.find(" + ")) + " + " + quadratic + " " + var + "'^3";
+      }
       std::vector<double> y;
       for (const auto* r : rows) y.push_back(r->prime[k]);
       FitResult f;

@@ -209,3 +209,27 @@ TEST(Extraction, JointFitOfOneEquation) {
   EXPECT_NEAR(valueOf(n, "Ndr"), -0.0022, 1e-9);
   EXPECT_THROW(jointFit(mixed, 'Z', o), InputError);  // nothing excites Z: too few points / rank
 }
+
+// The cubic alternative: data made with v³ are fitted exactly by the cubic form (Y'vvv) and
+// less well by the Feldman v|v| form, which is how the seed's odd/even comparison is made.
+TEST(Extraction, CubicFormForTheOddEvenComparison) {
+  ForceTable t;
+  t.source = "cubic";
+  for (int d = -14; d <= 14; d += 2) {
+    ForceRow r{"drift", 3.0, d * kDeg};
+    const double v = -std::sin(r.drift);
+    r.prime[1] = -0.03 * v - 0.5 * v * v * v;
+    t.rows.push_back(r);
+  }
+  ExtractionOptions o;
+  o.length = L;
+  o.nonlinear = ExtractionOptions::Nonlinear::Cubic;
+  const auto c = extractCoefficients(t, o);
+  EXPECT_NEAR(valueOf(c, "Yv"), -0.03, 1e-12);
+  EXPECT_NEAR(valueOf(c, "Yvvv"), -0.5, 1e-10);
+  o.nonlinear = ExtractionOptions::Nonlinear::OddQuadratic;
+  double r2 = 0;
+  for (const auto& k : extractCoefficients(t, o))
+    if (k.name == "Yv") r2 = k.rSquared;
+  EXPECT_LT(r2, 1 - 1e-6);  // v|v| cannot represent v³ exactly
+}

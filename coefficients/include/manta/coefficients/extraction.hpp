@@ -58,6 +58,10 @@ struct FittedCoefficient {
 
 struct ExtractionOptions {
   double length = 0;  ///< L of the table's prime system [m], for r′ = q′ = L/R
+  /// The nonlinear companion of each linear term: x|x| (the Feldman form, spec §2.7: Y′v|v|, …)
+  /// or x³ (the cubic alternative of the seed's odd/even comparison: Y′vvv, …, not simulator terms).
+  enum class Nonlinear { OddQuadratic, Cubic };
+  Nonlinear nonlinear = Nonlinear::OddQuadratic;
   FitOptions fit;
   int minimumPoints = 3;  ///< per fit; fewer gives an error naming the test
   void validate() const;
