@@ -219,16 +219,10 @@ static manta::coefficients::CoefficientSet panelSet(const std::string& vehicleFi
   if (vf.simulation.baseSet.empty())
     throw co::InputError(vehicleFile, "simulation.base_set",
                          "a coefficient set needs a base set for the mass properties, propulsion and control limits");
-  co::CoefficientSet base = co::readCoefficientSet(vf.simulation.baseSet);
-  if (std::abs(base.reference.originAftOfNose - vf.reference.originAftOfNose) > 1e-9)
-    base = co::withOrigin(base, vf.reference.originAftOfNose);
-  if (std::abs(base.reference.length - vf.reference.length) > 1e-9)
-    base = co::withReferenceLength(base, vf.reference.length, "L");
+  const co::CoefficientSet base = co::onReference(co::readCoefficientSet(vf.simulation.baseSet), vf.reference.length,
+                                                  "L", vf.reference.originAftOfNose);
   const auto P = manta::cfd::addedMassPrime(*solver.addedMass(), vf.reference.rho, vf.reference.length);
-  double A[6][6];
-  for (int i = 0; i < 6; ++i)
-    for (int k = 0; k < 6; ++k) A[i][k] = P(i, k);
-  co::CoefficientSet set = co::assembleSet(base, fitted, A, fmt::format("manta panel solver ({} panels)", panels));
+  co::CoefficientSet set = co::assembleSet(base, fitted, P, fmt::format("manta panel solver ({} panels)", panels));
   set.configuration = vf.vehicle.name + ": hydrodynamic coefficients from the manta panel solver, mass " +
                       "properties, propulsion and control limits from " + vf.simulation.baseSet.filename().string();
   return set;
@@ -584,12 +578,9 @@ int main(int argc, char** argv) {
     }
     if (*cmp) {
       const co::CoefficientSet a = co::readCoefficientSet(cmpSet);
-      co::CoefficientSet b = co::readCoefficientSet(cmpRef);
       // Same system first: the reference moves to the set's origin, then to its length.
-      if (std::abs(b.reference.originAftOfNose - a.reference.originAftOfNose) > 1e-9)
-        b = co::withOrigin(b, a.reference.originAftOfNose);
-      if (std::abs(b.reference.length - a.reference.length) > 1e-9)
-        b = co::withReferenceLength(b, a.reference.length, a.reference.lengthName);
+      const co::CoefficientSet b = co::onReference(co::readCoefficientSet(cmpRef), a.reference.length,
+                                                   a.reference.lengthName, a.reference.originAftOfNose);
       std::cout << fmt::format("{} against {}, both on L = {} m ({}), origin {} m aft of the nose\n", cmpSet, cmpRef,
                                a.reference.length, a.reference.lengthName, a.reference.originAftOfNose);
       std::cout << fmt::format("{:>10} {:>13} {:>13} {:>10}\n", "coef", "set", "reference", "diff");

@@ -10,8 +10,8 @@
 #include <tuple>
 
 #include "manta/cfd/panel_method.hpp"
-#include "manta/coefficients/coefficient_set.hpp"
 #include "manta/cfd/viscous.hpp"
+#include "manta/coefficients/coefficient_set.hpp"
 
 namespace manta::cfd {
 
@@ -188,13 +188,17 @@ std::vector<CaptiveCondition> seedMatrix() {
   return m;
 }
 
+namespace {
+coefficients::ForceRow conditionRow(const CaptiveCondition& c) {
+  return {c.test, c.speed, c.drift, c.incidence, c.armRadius, c.rudder, c.sternPlanes, c.bowPlanes};
+}
+}  // namespace
+
 coefficients::ForceTable toForceTable(const std::vector<CaptiveResult>& results, const std::string& source) {
   coefficients::ForceTable t;
   t.source = source;
   for (const auto& r : results) {
-    const auto& c = r.condition;
-    coefficients::ForceRow row{c.test,      c.speed,  c.drift,       c.incidence,
-                               c.armRadius, c.rudder, c.sternPlanes, c.bowPlanes};
+    coefficients::ForceRow row = conditionRow(r.condition);
     for (int k = 0; k < 6; ++k) row.prime[k] = r.prime[k];
     t.rows.push_back(row);
   }
@@ -216,12 +220,6 @@ std::string captiveCsvRow(const CaptiveResult& r) {
   s += fmt::format(",{},{:.4f},{}\n", r.panels, r.wallTime, r.solver);
   return s;
 }
-
-namespace {
-coefficients::ForceRow conditionRow(const CaptiveCondition& c) {
-  return {c.test, c.speed, c.drift, c.incidence, c.armRadius, c.rudder, c.sternPlanes, c.bowPlanes};
-}
-}  // namespace
 
 std::vector<CaptiveResult> runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
                                      const CaptiveReference& /*reference*/, const std::filesystem::path& csv,

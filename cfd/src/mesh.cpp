@@ -110,21 +110,19 @@ struct RootJunction {
 bool footprintColumns(int C, double phiF, double thetaMax, int& colMinus, int& colPlus) {
   const double dphi = 2 * M_PI / C;
   auto offset = [&](int j) { return std::remainder(hullColumnAngle(j, C) - phiF, 2 * M_PI); };
-  // Column with the smallest positive offset.
-  int j0 = 0;
-  double best = 1e9;
-  for (int j = 0; j < C; ++j)
-    if (offset(j) > 1e-12 && offset(j) < best) best = offset(j), j0 = j;
+  // The boundary column on side `sign` (+1 towards +e_t): start from the nearest column strictly
+  // on that side and step outward while its outer neighbour is not clear of the footprint.
   int steps = 0;
-  colPlus = j0;
-  while (offset(colPlus) + dphi < thetaMax + dphi / 3) colPlus = (colPlus + 1) % C, ++steps;
-  // Mirror: the column with the largest non-positive offset... by symmetry of the search.
-  int jm = 0;
-  best = -1e9;
-  for (int j = 0; j < C; ++j)
-    if (offset(j) < -1e-12 && offset(j) > best) best = offset(j), jm = j;
-  colMinus = jm;
-  while (offset(colMinus) - dphi > -(thetaMax + dphi / 3)) colMinus = (colMinus - 1 + C) % C, ++steps;
+  auto boundary = [&](int sign) {
+    int col = 0;
+    double best = 1e9;
+    for (int j = 0; j < C; ++j)
+      if (const double d = sign * offset(j); d > 1e-12 && d < best) best = d, col = j;
+    while (sign * offset(col) + dphi < thetaMax + dphi / 3 && steps < C) col = (col + sign + C) % C, ++steps;
+    return col;
+  };
+  colPlus = boundary(+1);
+  colMinus = boundary(-1);
   const int width = (colPlus - colMinus + C) % C;
   return width + 2 < C && steps < C;
 }
@@ -444,7 +442,6 @@ SurfaceMesh isolatedWingMesh(double span, const std::function<double(double)>& c
   SurfaceMesh m;
   const auto xs = cosineSpacing(Nc);
   const int loop = 2 * Nc;
-  (void)0;
   std::vector<std::vector<int>> idx(Ns + 1, std::vector<int>(loop));
   for (int j = 0; j <= Ns; ++j) {
     const double eta = -std::cos(M_PI * j / Ns);  // clustered at both tips

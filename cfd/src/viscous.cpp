@@ -102,12 +102,14 @@ Eigen::Matrix<double, 6, 1> appendageCrossFlowLoads(const Vehicle& v, const Eige
   Eigen::Matrix<double, 6, 1> F = Eigen::Matrix<double, 6, 1>::Zero();
   constexpr int nc = 12, ns = 12;  // mean-surface elements along the chord and the span
   for (const auto& w : v.wings) {
+    // Mean-surface grid points, each computed once (a root point costs a root-radius solve).
+    std::vector<Eigen::Vector3d> g((nc + 1) * (ns + 1));
+    for (int i = 0; i <= nc; ++i)
+      for (int j = 0; j <= ns; ++j) g[i * (ns + 1) + j] = wingPoint(w, *v.hull, double(i) / nc, double(j) / ns, 0);
+    auto at = [&](int i, int j) -> const Eigen::Vector3d& { return g[i * (ns + 1) + j]; };
     for (int i = 0; i < nc; ++i)
       for (int j = 0; j < ns; ++j) {
-        const Eigen::Vector3d a = wingPoint(w, *v.hull, double(i) / nc, double(j) / ns, 0),
-                              b = wingPoint(w, *v.hull, double(i + 1) / nc, double(j) / ns, 0),
-                              c = wingPoint(w, *v.hull, double(i + 1) / nc, double(j + 1) / ns, 0),
-                              d = wingPoint(w, *v.hull, double(i) / nc, double(j + 1) / ns, 0);
+        const Eigen::Vector3d &a = at(i, j), &b = at(i + 1, j), &c = at(i + 1, j + 1), &d = at(i, j + 1);
         const Eigen::Vector3d dA = 0.5 * (c - a).cross(d - b);  // vector area (either side)
         const double area = dA.norm();
         if (area < 1e-14) continue;

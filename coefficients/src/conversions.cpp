@@ -176,4 +176,12 @@ PrimeMass primeMass(const CoefficientSet& set) {
   return p;
 }
 
+CoefficientSet onReference(const CoefficientSet& set, double length, const std::string& lengthName,
+                           double originAftOfNose) {
+  CoefficientSet s = set;
+  if (std::abs(s.reference.originAftOfNose - originAftOfNose) > 1e-9) s = withOrigin(s, originAftOfNose);
+  if (std::abs(s.reference.length - length) > 1e-9) s = withReferenceLength(s, length, lengthName);
+  return s;
+}
+
 }  // namespace manta::coefficients

@@ -125,8 +125,14 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
   std::vector<FittedCoefficient> out;
   // One sweep: the rows of `test`, their regressor x, and for each load index k the linear
   // coefficient name and its quadratic companion.
-  auto sweep = [&](const std::string& test, auto regressor, bool throughOrigin,
-                   const std::vector<std::tuple<int, std::string, std::string, std::string>>& fits) {
+  // One sweep: the rows of `test`, their regressor x (the motion variable `var`, written with a
+  // prime when it is a nondimensional motion), and for each load index k its linear term
+  // (e.g. "Yv"); the nonlinear companion is named from it: Yv|v| (Feldman) or Yvvv (cubic).
+  // Rotary tests run at one sign of r′ only, so every fit goes through the origin (the straight
+  // tow has no side force), as the seed prescribes; static and control sweeps are symmetric.
+  const bool cubic = o.nonlinear == ExtractionOptions::Nonlinear::Cubic;
+  auto sweep = [&](const std::string& test, const std::string& var, bool primed, auto regressor,
+                   const std::vector<std::pair<int, std::string>>& fits) {
     std::vector<double> x;
     std::vector<const ForceRow*> rows;
     for (const auto& r : table.rows)
@@ -136,21 +142,13 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
       throw InputError(table.source, test,
                        std::to_string(rows.size()) + " runs are too few for a two-term fit (at least " +
                            std::to_string(o.minimumPoints) + ")");
-    // Rotary tests run at one sign of r′ only: the fit goes through the origin (the straight
-    // tow has no side force), as the seed prescribes. Static and control sweeps are symmetric.
-    (void)throughOrigin;
-    const bool cubic = o.nonlinear == ExtractionOptions::Nonlinear::Cubic;
     std::vector<double> xx;
     for (double v : x) xx.push_back(cubic ? v * v * v : v * std::abs(v));
-    for (const auto& [k, linear, quadraticName, quadraticModel] : fits) {
-      // The cubic form names its term by the tripled variable: Yv|v| -> Yvvv, Ydr|dr| -> Ydrdrdr.
-      std::string quadratic = quadraticName, model = quadraticModel;
-      if (cubic) {
-        const std::string var =
-            quadraticName.substr(quadraticName.find('|') + 1, quadraticName.size() - quadraticName.find('|') - 2);
-        quadratic = linear + var + var;
-        model = model.substr(0, model.find(" + ")) + " + " + quadratic + " " + var + "'^3";
-      }
+    const std::string X = var + (primed ? "'" : "");
+    for (const auto& [k, linear] : fits) {
+      const std::string quadratic = cubic ? linear + var + var : linear + "|" + var + "|";
+      const std::string model = std::string(1, linear[0]) + "' = " + linear + " " + X + " + " + quadratic + " " +
+                                (cubic ? X + "^3" : X + "|" + X + "|");
       std::vector<double> y;
       for (const auto* r : rows) y.push_back(r->prime[k]);
       FitResult f;
@@ -163,18 +161,13 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
       out.push_back({quadratic, f[quadratic], f.errorOf(quadratic), f.rSquared, f.points, f.xMin, f.xMax, model});
     }
   };
-  sweep("drift", [](const ForceRow& r) { return -std::sin(r.drift); }, false,
-        {{1, "Yv", "Yv|v|", "Y' = Yv v' + Yv|v| v'|v'|"}, {5, "Nv", "Nv|v|", "N' = Nv v' + Nv|v| v'|v'|"}});
-  sweep("incidence", [](const ForceRow& r) { return std::sin(r.incidence); }, false,
-        {{2, "Zw", "Zw|w|", "Z' = Zw w' + Zw|w| w'|w'|"}, {4, "Mw", "Mw|w|", "M' = Mw w' + Mw|w| w'|w'|"}});
-  sweep("arm_yaw", [&](const ForceRow& r) { return o.length / r.armRadius; }, true,
-        {{1, "Yr", "Yr|r|", "Y' = Yr r' + Yr|r| r'|r'|"}, {5, "Nr", "Nr|r|", "N' = Nr r' + Nr|r| r'|r'|"}});
-  sweep("arm_pitch", [&](const ForceRow& r) { return o.length / r.armRadius; }, true,
-        {{2, "Zq", "Zq|q|", "Z' = Zq q' + Zq|q| q'|q'|"}, {4, "Mq", "Mq|q|", "M' = Mq q' + Mq|q| q'|q'|"}});
-  sweep("rudder", [](const ForceRow& r) { return r.rudder; }, false,
-        {{1, "Ydr", "Ydr|dr|", "Y' = Ydr dr + Ydr|dr| dr|dr|"}, {5, "Ndr", "Ndr|dr|", "N' = Ndr dr + Ndr|dr| dr|dr|"}});
-  sweep("stern_planes", [](const ForceRow& r) { return r.sternPlanes; }, false,
-        {{2, "Zds", "Zds|ds|", "Z' = Zds ds + Zds|ds| ds|ds|"}, {4, "Mds", "Mds|ds|", "M' = Mds ds + Mds|ds| ds|ds|"}});
+  const auto armRate = [&](const ForceRow& r) { return o.length / r.armRadius; };
+  sweep("drift", "v", true, [](const ForceRow& r) { return -std::sin(r.drift); }, {{1, "Yv"}, {5, "Nv"}});
+  sweep("incidence", "w", true, [](const ForceRow& r) { return std::sin(r.incidence); }, {{2, "Zw"}, {4, "Mw"}});
+  sweep("arm_yaw", "r", true, armRate, {{1, "Yr"}, {5, "Nr"}});
+  sweep("arm_pitch", "q", true, armRate, {{2, "Zq"}, {4, "Mq"}});
+  sweep("rudder", "dr", false, [](const ForceRow& r) { return r.rudder; }, {{1, "Ydr"}, {5, "Ndr"}});
+  sweep("stern_planes", "ds", false, [](const ForceRow& r) { return r.sternPlanes; }, {{2, "Zds"}, {4, "Mds"}});
   // X′uu: the straight tows at their speeds; X′ = X′uu u′² with u′ = 1, fitted as a constant.
   std::vector<double> ones, xs;
   for (const auto& r : table.rows)
@@ -239,7 +232,7 @@ std::vector<FittedCoefficient> jointFit(const ForceTable& table, char equation, 
 namespace manta::coefficients {
 
 CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedCoefficient>& fitted,
-                           const double (&A)[6][6], const std::string& source) {
+                           const Eigen::Matrix<double, 6, 6>& A, const std::string& source) {
   CoefficientSet s = base;
   const bool strips = !base.strips.empty();
   int taken = 0;
@@ -256,7 +249,7 @@ CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedC
       {"Nrdot", {5, 5}}, {"Yrdot", {1, 5}}, {"Nvdot", {5, 1}}, {"Zqdot", {2, 4}}, {"Mwdot", {4, 2}}};
   for (const auto& [key, ij] : added) {
     if (!findTerm(key)) continue;
-    s.set(key, -A[ij.first][ij.second], source + ": panel-method added mass");
+    s.set(key, -A(ij.first, ij.second), source + ": panel-method added mass");
     s.coefficients[key].stderr_.reset();
     ++taken;
   }

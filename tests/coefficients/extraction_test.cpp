@@ -164,10 +164,10 @@ TEST(Extraction, AssembledSetTakesTheFitsAndKeepsTheRest) {
   const std::vector<FittedCoefficient> fitted = {{"Yv", -0.0306, 5e-5, 1, 15, -0.24, 0.24, "Y' = ..."},
                                                  {"Yv|v|", -0.084, 2e-4, 1, 15, -0.24, 0.24, "Y' = ..."},
                                                  {"Ydr|dr|", 0.002, 1e-4, 1, 5, -0.17, 0.17, "Y' = ..."}};
-  double A[6][6] = {};
-  A[0][0] = 0.0007;
-  A[1][1] = 0.0183;
-  A[1][5] = A[5][1] = 0.00006;
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+  A(0, 0) = 0.0007;
+  A(1, 1) = 0.0183;
+  A(1, 5) = A(5, 1) = 0.00006;
   const CoefficientSet s = assembleSet(base, fitted, A, "test solver");
   EXPECT_DOUBLE_EQ(s.get("Yv"), -0.0306);
   EXPECT_DOUBLE_EQ(s.get("Yv|v|"), base.get("Yv|v|"));  // left to the strips' model

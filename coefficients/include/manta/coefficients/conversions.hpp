@@ -31,6 +31,11 @@ CoefficientSet withReferenceLength(const CoefficientSet& set, double newLength, 
 /// and cross-flow strips. Throws std::invalid_argument naming a term it cannot move.
 CoefficientSet withOrigin(const CoefficientSet& set, double newOriginAftOfNose);
 
+/// The set on another reference system: moved to `originAftOfNose` first, then expressed on
+/// `length` (each step only when it changes something).
+CoefficientSet onReference(const CoefficientSet& set, double length, const std::string& lengthName,
+                           double originAftOfNose);
+
 /// Nondimensional mass properties of spec §2.2 for reporting: m', x'_G, I'.
 struct PrimeMass {
   double m = 0, xG = 0, yG = 0, zG = 0, Ix = 0, Iy = 0, Iz = 0;

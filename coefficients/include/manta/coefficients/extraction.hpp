@@ -90,6 +90,6 @@ namespace manta::coefficients {
 /// when the base carries cross-flow strips, which already model them. Each replaced value's
 /// source names `source`; the set's notes say what came from where.
 CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedCoefficient>& fitted,
-                           const double (&addedMassPrime)[6][6], const std::string& source);
+                           const Eigen::Matrix<double, 6, 6>& addedMassPrime, const std::string& source);
 
 }  // namespace manta::coefficients
