@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "case_file.hpp"
+#include "manta/cfd/openfoam.hpp"
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/conversions.hpp"
 #include "manta/coefficients/database.hpp"
@@ -210,6 +211,22 @@ static std::int64_t panelCampaign(manta::coefficients::Database& db, const std::
   return db.campaign(vf.vehicle.name, manta::coefficients::fingerprint(vehicleText), "panel", settings);
 }
 
+static std::int64_t foamCampaign(manta::coefficients::Database& db, const std::string& vehicleFile,
+                                 const manta::cfd::VehicleFile& vf, const manta::cfd::OpenFoamOptions& o,
+                                 int stlPanels) {
+  std::ifstream vin(vehicleFile);
+  const std::string vehicleText((std::istreambuf_iterator<char>(vin)), std::istreambuf_iterator<char>());
+  const auto& m = o.mesh;
+  const std::string settings = fmt::format(
+      "openfoam v1912; mesh {} (cell {} D, hull ({} {}), appendages ({} {}), features {}, boxes {} {}, layers {} "
+      "y+ {} x{}); stl {} panels; {}; iterations {} window {}; I {} nut/nu {}; rho={} nu={} L={} origin={}",
+      m.name, m.backgroundCell, m.hullLevel[0], m.hullLevel[1], m.appendageLevel[0], m.appendageLevel[1],
+      m.featureLevel, m.nearLevel, m.wakeLevel, m.layers, m.firstLayerYPlus, m.expansion, stlPanels,
+      o.turbulent ? "kOmegaSST wall functions" : "laminar", o.iterations, o.window, o.turbulenceIntensity,
+      o.viscosityRatio, vf.reference.rho, vf.reference.nu, vf.reference.length, vf.reference.originAftOfNose);
+  return db.campaign(vf.vehicle.name, manta::coefficients::fingerprint(vehicleText), "openfoam", settings);
+}
+
 // The simulator-ready set: the vehicle file's base set on its reference, with the fits and the
 // solver's added masses.
 static manta::coefficients::CoefficientSet panelSet(const std::string& vehicleFile, const manta::cfd::VehicleFile& vf,
@@ -381,7 +398,7 @@ int main(int argc, char** argv) {
   std::string capFile, capOut;
   int capPanels = 0;
   std::string capDeflection = "linearised", capDb;
-  auto* cap = app.add_subcommand("captive", "virtual captive tests (seed matrix) with the embedded panel solver");
+  auto* cap = app.add_subcommand("captive", "virtual captive tests (seed matrix): embedded panel solver or OpenFOAM");
   cap->add_option("VEHICLE", capFile, "vehicle TOML file")->required()->check(CLI::ExistingFile);
   cap->add_option("--panels", capPanels, "target panel count (default: the file's [mesh])");
   cap->add_option("--out", capOut, "folder for captive.csv (rows written as they finish) and added_mass.json");
@@ -396,6 +413,41 @@ int main(int argc, char** argv) {
   std::string capReference;
   cap->add_flag("--fit", capFit, "fit the coefficients (Ceres) and store the fit in the database");
   cap->add_option("--reference", capReference, "coefficient set to compare the fit with")->check(CLI::ExistingFile);
+  std::string capSolver = "panel", capFoamMesh = "coarse", capWork;
+  int capNp = 1, capIterations = 800, capStlPanels = 16000;
+  bool capPrepare = false, capCollect = false, capLaminar = false;
+  cap->add_option("--solver", capSolver, "panel (embedded, default) or openfoam (RANS, simpleFoam k-omega SST)")
+      ->check(CLI::IsMember({"panel", "openfoam"}));
+  cap->add_option("--mesh", capFoamMesh, "openfoam mesh preset: coarse (<= 300 k cells), medium, fine (cluster)")
+      ->check(CLI::IsMember({"coarse", "medium", "fine"}));
+  cap->add_option("--np", capNp, "openfoam: MPI ranks per case")->check(CLI::PositiveNumber);
+  cap->add_option("--iterations", capIterations, "openfoam: SIMPLE iterations per run")->check(CLI::Range(10, 1000000));
+  cap->add_option("--stl-panels", capStlPanels, "openfoam: panels of the vehicle STL given to snappyHexMesh");
+  cap->add_option("--work", capWork, "openfoam: campaign folder for the cases (default: <out>/openfoam)");
+  cap->add_flag("--laminar", capLaminar, "openfoam: laminar flow (no turbulence model)");
+  cap->add_flag("--prepare-only", capPrepare, "openfoam: write the cases and their Allrun scripts, run nothing");
+  cap->add_flag("--collect", capCollect, "openfoam: read the forces of finished cases into the database, run nothing");
+
+  std::string repIn, repOut, repDb, repReference;
+  std::vector<std::string> repCompare;
+  std::vector<double> repRudders = {10, 20, 30};
+  double repSpeed = 0;
+  int repPanels = 4000;
+  auto* rep = app.add_subcommand(
+      "report", "HTML report with figures: vehicle, coefficients, fits, stability, turning circles, zig-zag");
+  rep->add_option("INPUT", repIn, "vehicle TOML (runs the pipeline first) or coefficient-set JSON")
+      ->required()
+      ->check(CLI::ExistingFile);
+  rep->add_option("--out", repOut, "report folder: report.html, figures/*.png|svg, data/")->required();
+  rep->add_option("--db", repDb, "coefficient database of the pipeline runs (vehicle TOML; default DIR/manta.db)");
+  rep->add_option("--reference", repReference, "reference set for the coefficient table (default: the vehicle "
+                                               "file's reference_set)")
+      ->check(CLI::ExistingFile);
+  rep->add_option("--compare", repCompare, "further coefficient sets whose turning circles are overlaid")
+      ->check(CLI::ExistingFile);
+  rep->add_option("--rudders", repRudders, "turning-circle rudder angles [deg]")->capture_default_str();
+  rep->add_option("--speed", repSpeed, "approach speed [m/s] (default: the set's reference speed)");
+  rep->add_option("--panels", repPanels, "panel count of the pipeline (vehicle TOML)")->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
 
@@ -435,23 +487,61 @@ int main(int argc, char** argv) {
       opt.mesh = capPanels > 0 ? cfd::MeshOptions::forPanelCount(vf.vehicle, capPanels) : vf.mesh;
       opt.deflection = capDeflection == "geometry" ? cfd::DeflectionModel::Geometry : cfd::DeflectionModel::Linearised;
       const auto t0 = std::chrono::steady_clock::now();
-      auto solver = cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
+      const bool foam = capSolver == "openfoam";
+      if (!foam && (capPrepare || capCollect))
+        throw std::invalid_argument("--prepare-only and --collect need --solver openfoam");
+      if (capPrepare && capCollect) throw std::invalid_argument("--prepare-only and --collect exclude each other");
+      cfd::OpenFoamOptions fo;
+      if (foam) {
+        fo.mesh = cfd::foamMeshPreset(capFoamMesh);
+        fo.processes = capNp;
+        fo.iterations = capIterations;
+        fo.window = std::min(fo.window, std::max(2, capIterations / 4));
+        fo.turbulent = !capLaminar;
+        fo.workDir = !capWork.empty() ? fs::path(capWork)
+                     : !capOut.empty() ? fs::path(capOut) / "openfoam"
+                                       : fs::path("openfoam") / fs::path(capFile).stem();
+        fo.mode = capPrepare   ? cfd::OpenFoamOptions::Mode::Prepare
+                  : capCollect ? cfd::OpenFoamOptions::Mode::Collect
+                               : cfd::OpenFoamOptions::Mode::Run;
+        if (!capPrepare && std::system("command -v simpleFoam > /dev/null 2>&1") != 0)
+          throw std::runtime_error(
+              "--solver openfoam: simpleFoam not found (install Debian's openfoam package: bash scripts/setup.sh)");
+      }
+      const cfd::MeshOptions stlMesh = cfd::MeshOptions::forPanelCount(vf.vehicle, capStlPanels);
+      auto solver = foam ? cfd::makeOpenFoamCaptiveSolver(vf.vehicle, stlMesh, fo, vf.reference)
+                         : cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
       const auto matrix = capMatrix.empty() ? cfd::seedMatrix() : cfd::readCaptiveMatrix(capMatrix);
-      std::cout << fmt::format("{}: {} captive tests, L = {} m, origin {} m aft of the nose\n", vf.vehicle.name,
-                               matrix.size(), vf.reference.length, vf.reference.originAftOfNose);
+      std::cout << fmt::format("{}: {} captive tests ({} solver), L = {} m, origin {} m aft of the nose\n",
+                               vf.vehicle.name, matrix.size(), solver->name(), vf.reference.length,
+                               vf.reference.originAftOfNose);
+      if (foam) cfd::writeFoamCampaignScripts(fo, matrix);
       std::unique_ptr<co::Database> db;
       cfd::CaptiveStore store;
       if (!capDb.empty()) {
         db = std::make_unique<co::Database>(capDb);
-        store = {db.get(), panelCampaign(*db, capFile, vf, opt)};
+        store = {db.get(), foam ? foamCampaign(*db, capFile, vf, fo, capStlPanels) : panelCampaign(*db, capFile, vf, opt)};
       }
       int served = 0;
+      std::vector<cfd::CaptiveRunFailure> failures;
       const auto results =
           cfd::runMatrix(*solver, matrix, vf.reference, capOut.empty() ? fs::path() : fs::path(capOut) / "captive.csv",
-                         store, &served);
+                         store, &served, &failures);
       if (db)
         std::cout << fmt::format("database {}: campaign {}, {} runs served from the database, {} computed\n", capDb,
                                  store.campaign, served, int(results.size()) - served);
+      int failed = 0, pending = 0;
+      for (const auto& f : failures) (f.pending ? pending : failed)++;
+      if (capPrepare) {
+        std::cout << fmt::format("{} cases prepared in {} (bash {}/Allrun NP runs them all; see its README)\n", pending,
+                                 fo.workDir.string(), fo.workDir.string());
+        return 0;
+      }
+      if (pending > 0)
+        std::cout << fmt::format("{} runs not finished yet (no result in {}); collect again when they are\n", pending,
+                                 fo.workDir.string());
+      for (const auto& f : failures)
+        if (!f.pending) std::cerr << "manta: run failed: " << f.what() << "\n";
       std::cout << cfd::captiveCsvHeader();
       for (const auto& r : results) std::cout << cfd::captiveCsvRow(r);
       if (!results.empty() && !results.front().notes.empty()) std::cout << "note: " << results.front().notes << "\n";
@@ -494,9 +584,16 @@ int main(int argc, char** argv) {
       }
       std::cout << fmt::format("{} runs in {:.2f} s wall\n", results.size(),
                                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (failed > 0) {
+        std::cerr << fmt::format("manta: {} of {} runs failed (recorded in the database with their log tails)\n",
+                                 failed, matrix.size());
+        return 1;
+      }
       return 0;
     }
-    if (*run) {
+    // The whole pipeline on the embedded solver (manta run; manta report on a vehicle file).
+    auto pipeline = [&](const std::string& runFile, const std::string& runOut, const std::string& runDb,
+                        int runPanels) -> int {
       namespace cfd = manta::cfd;
       const auto t0 = std::chrono::steady_clock::now();
       const cfd::VehicleFile vf = cfd::readVehicleFile(runFile);
@@ -549,6 +646,90 @@ int main(int argc, char** argv) {
                                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                                out.string());
       return rc;
+    };
+    if (*run) return pipeline(runFile, runOut, runDb, runPanels);
+    if (*rep) {
+      const fs::path out = repOut;
+      const fs::path data = out / "data";
+      fs::create_directories(data);
+      std::string setFile = repIn, captive, fits, reference = repReference;
+      nlohmann::json manifest;
+      manifest["input"] = repIn;
+      if (fs::path(repIn).extension() == ".toml") {
+        const auto vf = manta::cfd::readVehicleFile(repIn);
+        const int rc = pipeline(repIn, (data / "pipeline").string(),
+                                repDb.empty() ? (out / "manta.db").string() : repDb, repPanels);
+        if (rc != 0) return rc;
+        setFile = (data / "pipeline" / "set.json").string();
+        captive = (data / "pipeline" / "captive.csv").string();
+        fits = (data / "pipeline" / "coefficients.json").string();
+        if (reference.empty() && !vf.simulation.referenceSet.empty()) reference = vf.simulation.referenceSet.string();
+        manifest["title"] = vf.vehicle.name + ": coefficients, stability and maneuvers";
+      }
+      const co::CoefficientSet set = co::readCoefficientSet(setFile);
+      if (!manifest.contains("title")) manifest["title"] = set.vehicleName + ": stability and maneuvers";
+      manifest["set"] = fs::absolute(setFile).string();
+      if (!captive.empty()) manifest["captive"] = fs::absolute(captive).string(), manifest["fits"] = fs::absolute(fits).string();
+      if (!reference.empty()) {
+        // Compared on the set's own length and origin.
+        const auto r = co::onReference(co::readCoefficientSet(reference), set.reference.length,
+                                       set.reference.lengthName, set.reference.originAftOfNose);
+        co::writeCoefficientSet(r, data / "reference_on_set.json");
+        manifest["reference_set"] = fs::absolute(data / "reference_on_set.json").string();
+      }
+      CommonArgs ca;
+      ca.set = setFile;
+      ca.speed = repSpeed;
+      ca.out = (data / "stability").string();
+      int rc = runCase(toCase(ca, "stability"));
+      manifest["stability"] = fs::absolute(data / "stability" / "stability.json").string();
+      for (double d : repRudders) {
+        ca.out = (data / fmt::format("turn_{:g}", d)).string();
+        Case c = toCase(ca, "turn");
+        c.rudderDeg = d;
+        rc = std::max(rc, runCase(c));
+        manifest["turns"].push_back({{"label", fmt::format("δr = {:g}°", d)}, {"dir", fs::absolute(ca.out).string()}});
+      }
+      // The same turn with each set to compare (this set, the reference, --compare sets).
+      const double compareRudder = repRudders.empty() ? 20 : repRudders[repRudders.size() / 2];
+      std::vector<std::pair<std::string, std::string>> sets = {
+          {fs::path(repIn).extension() == ".toml" ? "manta set of " + fs::path(repIn).filename().string()
+                                                  : fs::path(repIn).filename().string(),
+           setFile}};
+      if (!reference.empty()) sets.push_back({"reference: " + fs::path(reference).filename().string(), reference});
+      for (const auto& c : repCompare) sets.push_back({fs::path(c).filename().string(), c});
+      if (sets.size() > 1)
+        for (std::size_t i = 0; i < sets.size(); ++i) {
+          CommonArgs cc = ca;
+          cc.set = sets[i].second;
+          cc.speed = repSpeed > 0 ? repSpeed : set.reference.speed;
+          cc.out = (data / fmt::format("compare_{}", i)).string();
+          Case c = toCase(cc, "turn");
+          c.rudderDeg = compareRudder;
+          rc = std::max(rc, runCase(c));
+          manifest["compare"].push_back(
+              {{"label", fmt::format("{} (δr = {:g}°)", sets[i].first, compareRudder)}, {"dir", fs::absolute(cc.out).string()}});
+        }
+      ca.out = (data / "zigzag").string();
+      ca.sample = 0.1;  // a zig-zag lasts seconds for a model-scale boat
+      Case z = toCase(ca, "zigzag");
+      z.rudderDeg = 20;
+      z.switchDeg = 20;
+      rc = std::max(rc, runCase(z));
+      manifest["zigzag"] = {{"label", "20°/20° zig-zag"}, {"dir", fs::absolute(ca.out).string()}};
+      if (rc != 0) return rc;
+      co::writeFileAtomic(out / "report.json", manifest.dump(2) + "\n");
+      const char* env = std::getenv("MANTA_REPORT_RENDERER");
+      const std::string renderer = env ? env : MANTA_REPORT_RENDERER;
+      // Debian's interpreter, which has python3-matplotlib (a python3 earlier on PATH may not).
+      const char* py = std::getenv("MANTA_PYTHON");
+      const std::string python = py ? py : fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+      const std::string cmd = python + " '" + renderer + "' '" + out.string() + "'";
+      const int status = std::system(cmd.c_str());
+      if (status != 0)
+        throw std::runtime_error("report renderer failed (" + cmd +
+                                 "); it needs python3 and python3-matplotlib (bash scripts/setup.sh installs them)");
+      return 0;
     }
     if (*coef) {
       namespace cfd = manta::cfd;

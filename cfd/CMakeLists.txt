@@ -7,6 +7,7 @@ add_library(manta_cfd
   src/vehicle_file.cpp
   src/panel_method.cpp
   src/viscous.cpp
-  src/captive.cpp)
+  src/captive.cpp
+  src/openfoam.cpp)
 target_include_directories(manta_cfd PUBLIC include)
 target_link_libraries(manta_cfd PUBLIC manta_coefficients Eigen3::Eigen PRIVATE PkgConfig::TOMLPP fmt::fmt OpenMP::OpenMP_CXX)

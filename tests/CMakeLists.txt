@@ -14,6 +14,8 @@ endfunction()
 manta_test(coefficients_test coefficients/terms_test.cpp coefficients/coefficient_set_test.cpp coefficients/fit_test.cpp coefficients/extraction_test.cpp coefficients/database_test.cpp
   coefficients/conversions_test.cpp)
 manta_test(cfd_test cfd/geometry_test.cpp cfd/panel_method_test.cpp cfd/lifting_test.cpp cfd/viscous_test.cpp cfd/captive_test.cpp cfd/junction_test.cpp)
+# OpenFOAM back end: parsing always; the meshing and solver chain where OpenFOAM is installed.
+manta_test(openfoam_test cfd/openfoam_test.cpp)
 manta_test(eom_test eom/rigid_body_test.cpp eom/hydrostatics_test.cpp eom/vehicle_model_test.cpp)
 target_link_libraries(coefficients_test PRIVATE PkgConfig::SQLITE3)  # the database test edits a file directly
 manta_test(maneuvers_test maneuvers/stability_test.cpp maneuvers/turning_circle_test.cpp
@@ -73,3 +75,24 @@ add_test(NAME cli_run_pipeline_aff8 COMMAND sh -c "rm -rf run_aff8 && $<TARGET_F
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME cli_run_needs_base_set COMMAND sh -c "printf '[vehicle]\\npreset = \"AFF-1\"\\n' > nobase.toml && ! $<TARGET_FILE:manta> run nobase.toml --out run_nobase 2> run_nobase.err; grep -q 'nobase.toml: simulation.base_set: manta run needs' run_nobase.err"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The OpenFOAM back end from the command line: cases prepared for a cluster (nothing run), a
+# collect before anything finished (pending, exit 0), and options that need the OpenFOAM solver.
+add_test(NAME cli_openfoam_prepare_and_collect COMMAND sh -c "rm -rf foam_prep && $<TARGET_FILE:manta> captive ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --solver openfoam --matrix ${PROJECT_SOURCE_DIR}/data/matrices/openfoam_coarse_aff8.toml --work foam_prep --stl-panels 3000 --prepare-only | grep -q '10 cases prepared' && test -f foam_prep/mesh_undeflected/system/snappyHexMeshDict && test -f foam_prep/drift_m08.0_u03.00/Allrun && grep -q 'freestreamValue uniform (-2.970804206 -0.41751930[0-9]* 0)' foam_prep/drift_m08.0_u03.00/0/U && $<TARGET_FILE:manta> captive ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --solver openfoam --matrix ${PROJECT_SOURCE_DIR}/data/matrices/openfoam_coarse_aff8.toml --work foam_prep --collect --db foam_prep.db | grep -q '10 runs not finished yet'"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME cli_prepare_needs_openfoam COMMAND sh -c "! $<TARGET_FILE:manta> captive ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --prepare-only 2> prep.err && grep -q 'need --solver openfoam' prep.err"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Reports (issue 7): SUBOFF from its vehicle file (pipeline, fits, reference comparison) and NPS AUV II from
+# its coefficient set; every figure exists, decodes, is not blank and shows data; the HTML opens in
+# headless Chromium (screenshot kept in the build tree).
+find_program(MANTA_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT MANTA_SYSTEM_PYTHON)
+  find_program(MANTA_SYSTEM_PYTHON python3)
+endif()
+set(CHECK_REPORT ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py)
+add_test(NAME report_suboff_aff8 COMMAND sh -c "rm -rf report_aff8 && $<TARGET_FILE:manta> report ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --out report_aff8 --panels 1500 > report_aff8.log && ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py report_aff8 vehicle,stability_margins,eigenvalues,turn_track,turn_histories,compare_track,zigzag,fit_drift,fit_incidence,fit_arm_yaw,fit_arm_pitch,fit_rudder,fit_stern_planes --screenshot report_aff8.png"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME report_nps COMMAND sh -c "rm -rf report_nps && $<TARGET_FILE:manta> report ${PROJECT_SOURCE_DIR}/data/vehicles/nps_auv2.json --out report_nps > report_nps.log && ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py report_nps vehicle,stability_margins,eigenvalues,turn_track,turn_histories,zigzag --screenshot report_nps.png"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(report_suboff_aff8 report_nps PROPERTIES TIMEOUT 600)

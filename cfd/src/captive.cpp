@@ -223,7 +223,8 @@ std::string captiveCsvRow(const CaptiveResult& r) {
 
 std::vector<CaptiveResult> runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
                                      const CaptiveReference& /*reference*/, const std::filesystem::path& csv,
-                                     const CaptiveStore& store, int* served) {
+                                     const CaptiveStore& store, int* served,
+                                     std::vector<CaptiveRunFailure>* failures) {
   std::ofstream out;
   if (!csv.empty() && !store.database) {
     const bool fresh = !std::filesystem::exists(csv) || std::filesystem::file_size(csv) == 0;
@@ -249,7 +250,14 @@ std::vector<CaptiveResult> runMatrix(CaptiveSolver& solver, const std::vector<Ca
       results.push_back(r);
       if (served) ++*served;
     } else {
-      results.push_back(solver.run(c));
+      try {
+        results.push_back(solver.run(c));
+      } catch (const CaptiveRunFailure& f) {
+        if (!f.pending && store.database) store.database->recordFailure(store.campaign, conditionRow(c), f.what());
+        if (!f.pending) std::cerr << fmt::format("\n  captive test {}/{} ({}) failed: {}\n", i + 1, matrix.size(), c.test, f.what());
+        if (failures) failures->push_back(f);
+        continue;
+      }
       if (store.database) {
         coefficients::StoredRun s;
         s.row = conditionRow(c);

@@ -47,7 +47,7 @@ VehicleFile readVehicleFile(const std::filesystem::path& path) {
   Table hull = top.child("hull");
   if (hull.present()) {
     hull.allowOnly({"type", "nose_length", "middle_length", "tail_length", "nose_exponent", "tail_angle_deg",
-                    "diameter", "s", "r"});
+                    "diameter", "length", "s", "r"});
     const std::string type = hull.string("type", "");
     try {
       if (type == "suboff") {
@@ -56,10 +56,12 @@ VehicleFile readVehicleFile(const std::filesystem::path& path) {
         v.hull = myringHull(hull.number("nose_length"), hull.number("middle_length"), hull.number("tail_length"),
                             hull.number("nose_exponent", 2.0), hull.number("tail_angle_deg", 0.0) * kDeg,
                             hull.number("diameter"));
+      } else if (type == "spheroid") {  // a sphere when length == diameter
+        v.hull = spheroidHull(hull.number("length"), hull.number("diameter"));
       } else if (type == "offsets") {
         v.hull = offsetsHull(hull.numbers("s"), hull.numbers("r"));
       } else {
-        hull.fail("type", "expected suboff, myring or offsets");
+        hull.fail("type", "expected suboff, myring, spheroid or offsets");
       }
     } catch (const std::invalid_argument& e) {
       hull.fail("", e.what());

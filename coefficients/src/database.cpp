@@ -23,6 +23,11 @@ CREATE TABLE IF NOT EXISTS runs (
   X REAL, Y REAL, Z REAL, K REAL, M REAL, N REAL, Xp REAL, Yp REAL, Zp REAL, Kp REAL, Mp REAL, Np REAL,
   panels INTEGER, wall_time REAL, notes TEXT, created TEXT NOT NULL DEFAULT (datetime('now')),
   UNIQUE (campaign, test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes));
+CREATE TABLE IF NOT EXISTS failures (
+  id INTEGER PRIMARY KEY, campaign INTEGER NOT NULL REFERENCES campaigns(id), test TEXT NOT NULL,
+  speed REAL NOT NULL, drift REAL NOT NULL, incidence REAL NOT NULL, arm_radius REAL NOT NULL,
+  rudder REAL NOT NULL, stern_planes REAL NOT NULL, bow_planes REAL NOT NULL, message TEXT NOT NULL,
+  created TEXT NOT NULL DEFAULT (datetime('now')));
 CREATE TABLE IF NOT EXISTS fits (
   id INTEGER PRIMARY KEY, campaign INTEGER NOT NULL REFERENCES campaigns(id), description TEXT NOT NULL,
   runs TEXT NOT NULL, created TEXT NOT NULL DEFAULT (datetime('now')));
@@ -183,6 +188,25 @@ void Database::insertRun(std::int64_t campaign, const StoredRun& r) {
   sqlite3_bind_double(ins.s, 23, r.wallTime);
   sqlite3_bind_text(ins.s, 24, r.notes.c_str(), -1, SQLITE_TRANSIENT);
   impl_->step(ins);  // one statement = one (autocommit) transaction
+}
+
+void Database::recordFailure(std::int64_t campaign, const ForceRow& c, const std::string& message) {
+  Statement ins(impl_->db,
+                "INSERT INTO failures (campaign, test, speed, drift, incidence, arm_radius, rudder, stern_planes, "
+                "bow_planes, message) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                impl_->file);
+  sqlite3_bind_int64(ins.s, 1, campaign);
+  Impl::bindCondition(ins.s, 2, c);
+  sqlite3_bind_text(ins.s, 10, message.c_str(), -1, SQLITE_TRANSIENT);
+  impl_->step(ins);
+}
+
+std::vector<std::string> Database::failures(std::int64_t campaign) const {
+  Statement q(impl_->db, "SELECT message FROM failures WHERE campaign = ? ORDER BY id", impl_->file);
+  sqlite3_bind_int64(q.s, 1, campaign);
+  std::vector<std::string> out;
+  while (sqlite3_step(q.s) == SQLITE_ROW) out.push_back(reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0)));
+  return out;
 }
 
 std::vector<StoredRun> Database::runs(std::int64_t campaign) const {

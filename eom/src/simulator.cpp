@@ -153,7 +153,13 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
   check(CVodeSetUserData(cv.mem, &data), "CVodeSetUserData");
   check(CVodeSVtolerances(cv.mem, options.relativeTolerance, cv.abstol), "CVodeSVtolerances");
   check(CVodeQuadInit(cv.mem, quadratureRhs, cv.quad), "CVodeQuadInit");
-  check(CVodeSetQuadErrCon(cv.mem, SUNFALSE), "CVodeSetQuadErrCon");
+  // The positions are in the error test, with the dynamics' tolerances (rtol, atol·L). Left
+  // out, the steps of a steady turn grew to a large fraction of the turn's period and the track
+  // wandered by hundreds of metres after a few minutes (found by the report's track figure)
+  // while the dynamics stayed exact.
+  check(CVodeSetQuadErrCon(cv.mem, SUNTRUE), "CVodeSetQuadErrCon");
+  check(CVodeQuadSStolerances(cv.mem, options.relativeTolerance, options.absoluteTolerance * L),
+        "CVodeQuadSStolerances");
   check(CVodeSetMaxNumSteps(cv.mem, options.maxSteps), "CVodeSetMaxNumSteps");
   if (options.maxStep > 0) check(CVodeSetMaxStep(cv.mem, options.maxStep), "CVodeSetMaxStep");
   if (options.method == IntegrationMethod::BDF) {

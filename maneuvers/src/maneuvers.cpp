@@ -138,7 +138,21 @@ TurningCircleResult turningCircle(const eom::VehicleModel& model, double rudder,
   m.driftAngle = betaSum / n;
   m.steady = std::abs(m.steadyYawRate) > 0 && (rMax - rMin) < 0.01 * std::abs(m.steadyYawRate);
   m.turnDirection = m.steadyYawRate >= 0 ? 1 : -1;
-  m.steadyDiameter = std::abs(m.steadyYawRate) > 0 ? 2 * Uss / std::abs(m.steadyYawRate) : INFINITY;
+  // The circle the body origin draws: horizontal speed over the heading rate
+  // ψ̇ = (q sin φ + r cos φ) / cos θ (spec kinematics). With heel, ψ̇ differs from the body yaw
+  // rate r: 2 U/|r| overstated SUBOFF's 20° steady diameter by 2 % at 11° heel.
+  double psiDot = 0, Uh = 0;
+  for (std::size_t i = w.begin; i < w.end; ++i) {
+    const auto& x = S[i].x;
+    const double ph = x[ix::phi], th = x[ix::theta];
+    psiDot += (x[ix::q] * std::sin(ph) + x[ix::r] * std::cos(ph)) / std::cos(th);
+    const double zDot = -x[ix::u] * std::sin(th) + x[ix::v] * std::cos(th) * std::sin(ph) +
+                        x[ix::w] * std::cos(th) * std::cos(ph);
+    const double U = speedOf(x);
+    Uh += std::sqrt(std::max(0.0, U * U - zDot * zDot));
+  }
+  psiDot /= n, Uh /= n;
+  m.steadyDiameter = std::abs(psiDot) > 0 ? 2 * Uh / std::abs(psiDot) : INFINITY;
   m.steadyYawRatePrime = m.steadyYawRate * L / Uss;
   m.speedRatio = Uss / o.speed;
   m.steadyHeel = meanOf(S, w, ix::phi);

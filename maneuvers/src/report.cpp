@@ -242,7 +242,7 @@ std::string turningCircleSummary(const eom::VehicleModel& model, const TurningCi
   s += "  advance              " + val(m.advance) + "\n";
   s += "  transfer             " + val(m.transfer) + "\n";
   s += "  tactical diameter    " + val(m.tacticalDiameter) + "\n";
-  s += fmt::format("  steady diameter      {:9.2f} m  ({:6.3f} L)   2 U_ss / |r_ss|\n", m.steadyDiameter,
+  s += fmt::format("  steady diameter      {:9.2f} m  ({:6.3f} L)   2 U_h / |psi_dot| (steady)\n", m.steadyDiameter,
                    m.steadyDiameter / L);
   s += fmt::format("  steady yaw rate      {:9.3f} deg/s (r' = {:+.4f})\n", m.steadyYawRate * kDeg,
                    m.steadyYawRatePrime);

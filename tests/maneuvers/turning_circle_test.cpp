@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 
 #include "manta/maneuvers/maneuvers.hpp"
@@ -73,4 +74,35 @@ TEST(TurningCircle, MetricsConvergeWithToleranceAndRepeatExactly) {
   auto c = turningCircle(model, 20 * M_PI / 180, o);
   EXPECT_EQ(timeSeriesCsv(a.simulation), timeSeriesCsv(c.simulation));
   EXPECT_EQ(turningCircleJson(model, a, o), turningCircleJson(model, c, o));
+}
+
+// In a steady turn the track stays on the steady circle: the positions of the last 300 s of a
+// 600 s SUBOFF turn fit one circle (least squares, Kasa) to 1 mm, and its diameter is the
+// steady turning diameter to 0.1 %. Positions outside CVODE's error test drifted by hundreds of
+// metres; a diameter from the body yaw rate r instead of the heading rate was 2 % too large.
+TEST(TurningCircle, TrackStaysOnTheSteadyCircle) {
+  const manta::eom::VehicleModel model(manta::test::suboff());
+  ManeuverOptions o;
+  o.speed = 3.3439;
+  o.duration = 600;
+  o.depthKeeping.enabled = true;  // a level turn (with fixed planes the boat spirals in depth)
+  const auto r = turningCircle(model, 20 * M_PI / 180, o);
+  std::vector<Eigen::Vector2d> p;
+  for (const auto& s : r.simulation.samples)
+    if (s.t >= 300) p.push_back({s.x[manta::eom::idx::x0], s.x[manta::eom::idx::y0]});
+  ASSERT_GT(p.size(), 100u);
+  // x² + y² + a x + b y + c = 0
+  Eigen::MatrixXd A(p.size(), 3);
+  Eigen::VectorXd rhs(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    A.row(i) << p[i].x(), p[i].y(), 1;
+    rhs[i] = -p[i].squaredNorm();
+  }
+  const Eigen::Vector3d k = A.colPivHouseholderQr().solve(rhs);
+  const Eigen::Vector2d centre(-k[0] / 2, -k[1] / 2);
+  const double radius = std::sqrt(centre.squaredNorm() - k[2]);
+  double worst = 0;
+  for (const auto& q : p) worst = std::max(worst, std::abs((q - centre).norm() - radius));
+  EXPECT_LT(worst, 1e-3) << "largest distance from the fitted circle [m]";
+  EXPECT_TRUE(relNear(2 * radius, r.metrics.steadyDiameter, 1e-3)) << 2 * radius << " vs " << r.metrics.steadyDiameter;
 }

@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,14 @@ struct CaptiveResult {
   double wallTime = 0;  ///< [s]
   std::string solver;
   std::string notes;
+};
+
+/// A run that did not give a result: the solver failed or diverged (recorded with its log
+/// tail, the batch goes on), or the case is only prepared / not finished yet (`pending`).
+struct CaptiveRunFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+  std::string caseName;  ///< the case folder (or another name of the run)
+  bool pending = false;
 };
 
 /// A CFD solver that runs captive tests.
@@ -111,10 +120,13 @@ struct CaptiveStore {
 /// path is not empty. With a store every run is looked up first (served from the database if
 /// it is there) and otherwise computed and stored at once, so an interrupted batch resumes where
 /// it stopped; `csv` is then written whole (atomically) at the end. `served` (optional) counts
-/// the runs that came from the database.
+/// the runs that came from the database. A run whose solver throws CaptiveRunFailure is left
+/// out of the results and the batch goes on: failures (not pending ones) are recorded in the
+/// database with their message, and every one is appended to `failures` when given.
 std::vector<CaptiveResult> runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
                                      const CaptiveReference& reference, const std::filesystem::path& csv,
-                                     const CaptiveStore& store = {}, int* served = nullptr);
+                                     const CaptiveStore& store = {}, int* served = nullptr,
+                                     std::vector<CaptiveRunFailure>* failures = nullptr);
 
 /// The results as a force table for the coefficient fits (coefficients/extraction.hpp).
 coefficients::ForceTable toForceTable(const std::vector<CaptiveResult>& results, const std::string& source);

@@ -49,6 +49,11 @@ class Database {
   std::optional<StoredRun> findRun(std::int64_t campaign, const ForceRow& condition) const;
   /// Stores one run (one transaction). A condition already stored is left as it is.
   void insertRun(std::int64_t campaign, const StoredRun& run);
+  /// Records a run that failed (solver error, divergence) with its message and log tail. It is
+  /// not a result: a later batch tries the condition again.
+  void recordFailure(std::int64_t campaign, const ForceRow& condition, const std::string& message);
+  /// The failure messages recorded for a campaign, oldest first.
+  std::vector<std::string> failures(std::int64_t campaign) const;
   /// All runs of a campaign, in the order they were stored.
   std::vector<StoredRun> runs(std::int64_t campaign) const;
 

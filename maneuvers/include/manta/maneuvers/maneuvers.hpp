@@ -43,7 +43,7 @@ struct TurningCircleMetrics {
   std::optional<double> transfer;                 ///< lateral offset at 90° [m] (magnitude)
   std::optional<double> tacticalDiameter;         ///< lateral offset at 180° [m] (magnitude)
   std::optional<double> timeTo90, timeTo180;      ///< after execute [s]
-  double steadyDiameter = 0;                      ///< 2 U_ss / |r_ss| [m]
+  double steadyDiameter = 0;                      ///< 2 U_h / |dψ/dt|, horizontal speed over heading rate [m]
   double steadyYawRate = 0;                       ///< r_ss [rad/s]
   double steadyYawRatePrime = 0;                  ///< r' = r L / U_ss
   double driftAngle = 0;                          ///< β_ss = atan2(-v, u) [rad]

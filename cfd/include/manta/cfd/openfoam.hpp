@@ -1,0 +1,118 @@
+// The high-fidelity captive-test solver: OpenFOAM (v1912, Debian 12's `openfoam`) steady RANS.
+//
+// Every run is a self-contained case directory with its own `Allrun` script, so the same cases
+// run here (manta drives them) or on a cluster (`manta captive --prepare-only`, submit, then
+// `--collect`). Method (shared/seed/method.md, shared/openfoam/notes.md):
+//  - one snappyHexMesh grid per deflection state, in body axes about the moment origin (x
+//    forward, y starboard, z down), background box 17 L × 28 D × 28 D;
+//  - drift and incidence by turning the onset flow, not the mesh;
+//  - rotating arm in a frame rotating about the body origin (SRFSimpleFoam) with the seed's
+//    extra uniform source −Ω×(Ω×R₀) (a stock semiImplicitSource) and the rotating frame's
+//    relative velocity at the far field;
+//  - simpleFoam / SRFSimpleFoam with k-ω SST and wall functions (or laminar), `forces` about
+//    the moment origin, convergence judged on the force history over a trailing window.
+#pragma once
+
+#include <Eigen/Dense>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "manta/cfd/captive.hpp"
+
+namespace manta::cfd {
+
+/// Mesh resolution of a preset. Lengths are multiples of the body diameter D and refinement
+/// levels halve the background cell (level n: Δ0 / 2ⁿ).
+struct FoamMeshSpec {
+  std::string name;
+  double backgroundCell = 1.6;      ///< Δ0 / D
+  int hullLevel[2] = {4, 5};        ///< snappy surface level (min max) on the hull
+  int appendageLevel[2] = {5, 6};   ///< on sail, fins, ring wings
+  int featureLevel = 5;             ///< on feature edges (leading/trailing edges, tips)
+  int nearLevel = 2, wakeLevel = 2; ///< refinement boxes around and behind the body
+  int layers = 3;                   ///< prism layers (0: none)
+  double firstLayerYPlus = 50;      ///< first-cell height target for wall functions (turbulent)
+  double expansion = 1.25;          ///< layer growth ratio
+  long maxCells = 2000000;          ///< snappy's maxGlobalCells
+};
+
+/// The presets: "coarse" (≤ 300 k cells for SUBOFF, this 2-core machine), "medium", "fine"
+/// (the seed's ~24 M, a cluster). Throws std::invalid_argument for another name.
+FoamMeshSpec foamMeshPreset(const std::string& name);
+
+/// Options of the OpenFOAM back end; validate() throws std::invalid_argument naming the field.
+struct OpenFoamOptions {
+  FoamMeshSpec mesh = foamMeshPreset("coarse");
+  std::filesystem::path workDir = "openfoam";  ///< campaign folder: mesh and run cases
+  int processes = 1;                           ///< MPI ranks per case (decomposePar + mpirun)
+  int iterations = 800;                        ///< SIMPLE iterations per run
+  int window = 200;                            ///< trailing window for the force average
+  /// A run is converged when every load's oscillation (max − min) over the window is within
+  /// this fraction of max(|mean|, 1e-3 of the load scale ½ρU²L² or ½ρU²L³).
+  double forceBand = 0.05;
+  bool turbulent = true;              ///< k-ω SST with wall functions; false: laminar
+  double turbulenceIntensity = 0.005; ///< far-field I (k∞ = 1.5 (I U)²)
+  double viscosityRatio = 5;          ///< far-field ν_t / ν (ω∞ = k∞ / (ν ν_t/ν))
+  double designSpeed = 3.0;           ///< speed the first layer height is sized for [m/s]
+  /// prepare: write the cases, run nothing; collect: read finished cases, run nothing.
+  enum class Mode { Run, Prepare, Collect } mode = Mode::Run;
+  void validate() const;
+};
+
+/// One force history from OpenFOAM's `forces` function object: total force and moment about
+/// CofR per iteration, merged over restarts (one postProcessing/<name>/<startTime> folder each).
+struct FoamForceHistory {
+  std::vector<double> time;
+  std::vector<Eigen::Matrix<double, 6, 1>> loads;  ///< X Y Z [N], K M N [N m]
+};
+
+/// Reads postProcessing/<name>/*/ of a case: v1912's force.dat + moment.dat (also suffixed
+/// force_N.dat reruns, the newest taken) or the Foundation layout forces.dat. Throws
+/// std::runtime_error naming the folder when nothing can be read.
+FoamForceHistory readFoamForces(const std::filesystem::path& caseDir, const std::string& name = "forces");
+
+/// The steady result of a force history: the mean over the last `window` entries and the
+/// oscillation band (max − min) of each load there.
+struct FoamConvergence {
+  Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> band = Eigen::Matrix<double, 6, 1>::Zero();
+  int iterations = 0, window = 0;
+  bool finite = true;     ///< false if any load is NaN or infinite (a diverged run)
+  bool converged = false; ///< every band within tolerance (see OpenFoamOptions::forceBand)
+};
+FoamConvergence judgeFoamConvergence(const FoamForceHistory& h, int window, double tolerance, double forceScale,
+                                     double momentScale);
+
+/// Writes a body-free rotating-frame case (a box centred on the body origin, SRFSimpleFoam,
+/// far field at the arm's relative velocity −V_B − Ω×r): the check that the uniform source
+/// −Ω×(Ω×R₀) keeps still water still. `withSource = false` leaves the source out.
+void writeRotatingFrameCheckCase(const std::filesystem::path& dir, const CaptiveCondition& arm, double boxSize,
+                                 int cells, int iterations, bool withSource);
+
+/// Velocity of still water relative to a frame rotating with the arm about the body origin:
+/// −V_B − Ω × r (r from the body origin, body axes) [m/s].
+Eigen::Vector3d armRelativeVelocity(const CaptiveCondition& arm, const Eigen::Vector3d& r);
+
+/// Cell centres and a vector field read from an ASCII OpenFOAM time folder (for checks).
+std::vector<Eigen::Vector3d> readFoamVectorField(const std::filesystem::path& file);
+
+/// The OpenFOAM captive solver. run() meshes on first use of a deflection state, writes the
+/// case, runs its Allrun and reads the forces; a failed or diverged run throws
+/// CaptiveRunFailure naming the case and carrying its log tail. In Prepare mode run() writes
+/// the cases and throws CaptiveRunFailure{pending}; in Collect mode it reads finished cases.
+std::unique_ptr<CaptiveSolver> makeOpenFoamCaptiveSolver(const Vehicle& vehicle, const MeshOptions& surface,
+                                                         const OpenFoamOptions& options,
+                                                         const CaptiveReference& reference);
+
+/// Writes the campaign's top-level Allrun (every mesh, then every case, in order) and a README
+/// for a cluster, for the cases of `matrix`.
+void writeFoamCampaignScripts(const OpenFoamOptions& options, const std::vector<CaptiveCondition>& matrix);
+
+/// Name of the case folder of a condition ("drift_p04.0" …) and of its mesh ("mesh_r+00.0_s+00.0_b+00.0").
+std::string foamCaseName(const CaptiveCondition& c);
+std::string foamMeshName(const CaptiveCondition& c);
+
+}  // namespace manta::cfd

@@ -1,0 +1,1008 @@
+// OpenFOAM back end: case writing, running, force parsing and convergence (openfoam.hpp).
+//
+// Dictionaries follow shared/openfoam/notes.md (settings checked on the Debian v1912 package);
+// only stock boundary conditions and fvOptions are used, because the Debian build cannot
+// compile coded ones.
+#include "manta/cfd/openfoam.hpp"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "manta/coefficients/coefficient_set.hpp"
+
+namespace manta::cfd {
+
+namespace fs = std::filesystem;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = 180.0 / kPi;
+
+// Writes text to a file atomically (a crash never leaves half a dictionary behind).
+void writeText(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  coefficients::writeFileAtomic(file, text);
+}
+
+std::string header(const std::string& cls, const std::string& object, const std::string& location = "") {
+  std::string s =
+      "/* written by manta: edit the vehicle file or the options, not this file */\n"
+      "FoamFile\n{\n    version     2.0;\n    format      ascii;\n    class       " +
+      cls + ";\n";
+  if (!location.empty()) s += "    location    \"" + location + "\";\n";
+  return s + "    object      " + object + ";\n}\n\n";
+}
+
+// "+ 0.0" turns −0 into 0 in the dictionaries.
+std::string vec(const Eigen::Vector3d& v) {
+  return fmt::format("({:.10g} {:.10g} {:.10g})", v.x() + 0.0, v.y() + 0.0, v.z() + 0.0);
+}
+
+std::string signedTag(double deg) { return fmt::format("{}{:04.1f}", deg < 0 ? "m" : "p", std::abs(deg)); }
+
+// The body's extent in body axes about the moment origin.
+struct BodyFrame {
+  double noseX = 0, tailX = 0;  ///< x of the nose and tail [m]
+  double length = 0, diameter = 0;
+};
+
+BodyFrame bodyFrame(const Vehicle& v, double originAftOfNose) {
+  BodyFrame b;
+  b.length = v.hull->length();
+  b.noseX = originAftOfNose;
+  b.tailX = originAftOfNose - b.length;
+  double rmax = 0;
+  for (int i = 0; i <= 400; ++i) rmax = std::max(rmax, v.hull->radius(b.length * i / 400.0));
+  b.diameter = 2 * rmax;
+  return b;
+}
+
+Vehicle deflected(Vehicle v, const CaptiveCondition& c) {
+  for (auto& w : v.wings) {
+    if (w.control == ControlKind::Rudder) w.deflection = c.rudder;
+    if (w.control == ControlKind::SternPlanes) w.deflection = c.sternPlanes;
+    if (w.control == ControlKind::BowPlanes) w.deflection = c.bowPlanes;
+  }
+  return v;
+}
+
+// Runs `bash Allrun` in a case folder with the environment OpenFOAM v1912 needs; returns the
+// exit status. Output goes to the case's log files (the script writes one per step).
+int runAllrun(const fs::path& dir, int processes) {
+  const std::string cmd =
+      fmt::format("cd '{}' && WM_PROJECT_DIR=${{WM_PROJECT_DIR:-/usr/share/openfoam}} bash ./Allrun {} > log.Allrun 2>&1",
+                  dir.string(), processes);
+  const int status = std::system(cmd.c_str());
+  if (status == -1) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string readFile(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The last lines of the log of the step that failed (the script names it in .manta_step).
+std::string logTail(const fs::path& dir, int lines = 12) {
+  fs::path log = dir / "log.Allrun";
+  if (fs::exists(dir / ".manta_step")) {
+    std::string step = readFile(dir / ".manta_step");
+    step.erase(std::remove(step.begin(), step.end(), '\n'), step.end());
+    if (fs::exists(dir / step)) log = dir / step;
+  }
+  std::vector<std::string> all;
+  std::ifstream in(log);
+  for (std::string l; std::getline(in, l);) all.push_back(l);
+  // OpenFOAM's own diagnosis starts at "FOAM FATAL" (or "FOAM FATAL IO ERROR"); otherwise the end.
+  std::size_t first = all.size() > std::size_t(lines) ? all.size() - lines : 0;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all[i].find("FOAM FATAL") != std::string::npos) {
+      first = i;
+      break;
+    }
+  std::string s = log.string() + ":\n";
+  for (std::size_t i = first, n = 0; i < all.size() && n < std::size_t(lines); ++i)
+    if (!all[i].empty()) s += "  " + all[i] + "\n", ++n;
+  return s;
+}
+
+// Shell prologue shared by every Allrun: OpenFOAM's environment, MPI flags for root and for
+// more ranks than cores, and a step runner that logs each application and names the failing one.
+std::string scriptPrologue(const std::string& what, int processes) {
+  return fmt::format(R"sh(#!/bin/bash
+# {}
+# Written by manta. Runs on its own: bash Allrun [NP]   (NP MPI ranks, default {})
+set -u
+cd "$(dirname "$0")"
+export WM_PROJECT_DIR=${{WM_PROJECT_DIR:-/usr/share/openfoam}}
+NP=${{1:-{}}}
+MPI="mpirun -np $NP"
+[ "$(id -u)" = 0 ] && MPI="$MPI --allow-run-as-root"
+[ "$NP" -gt "$(nproc)" ] && MPI="$MPI --oversubscribe"
+step() {{
+  local log=log.$1; shift
+  echo "$log" > .manta_step
+  "$@" > "$log" 2>&1 || {{ echo "manta: '$*' failed in $PWD (see $log)" >&2; exit 1; }}
+}}
+rm -f .manta_done
+)sh",
+                     what, processes, processes);
+}
+
+const char* kConstraintTypes = "    #includeEtc \"caseDicts/setConstraintTypes\"\n";
+
+// ---- dictionaries shared by the vehicle cases and the rotating-frame check --------------------
+
+std::string blockMeshDict(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3i& n) {
+  std::string s = header("dictionary", "blockMeshDict", "system");
+  s += "scale 1;\n\nvertices\n(\n";
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        const int ii = (j == 0) ? i : 1 - i;  // counter-clockwise in each z layer
+        s += "    " + vec({ii ? hi.x() : lo.x(), j ? hi.y() : lo.y(), k ? hi.z() : lo.z()}) + "\n";
+      }
+  s += fmt::format(");\n\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) ({} {} {}) simpleGrading (1 1 1)\n);\n\n", n.x(), n.y(),
+                   n.z());
+  s += "edges ();\n\nboundary\n(\n    farfield\n    {\n        type patch;\n        faces\n        (\n"
+       "            (0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2) (0 3 2 1) (4 5 6 7)\n        );\n    }\n);\n";
+  return s;
+}
+
+std::string controlDict(const std::string& application, int iterations, const std::string& velocity, double rho,
+                        bool withForces, bool turbulent) {
+  std::string s = header("dictionary", "controlDict", "system");
+  s += fmt::format(
+      "application     {};\nstartFrom       latestTime;\nstartTime       0;\nstopAt          endTime;\n"
+      "endTime         {};\ndeltaT          1;\nwriteControl    timeStep;\nwriteInterval   {};\npurgeWrite      2;\n"
+      "writeFormat     ascii;\nwritePrecision  10;\nwriteCompression off;\ntimeFormat      general;\n"
+      "timePrecision   8;\nrunTimeModifiable false;\n\nfunctions\n{{\n",
+      application, iterations, [iterations] {
+        int w = std::min(iterations, 100);  // a divisor of the iteration count: the last one is written
+        while (iterations % w != 0) --w;
+        return w;
+      }());
+  if (withForces) {
+    // Forces about the moment origin (the mesh origin) in body axes: no transformation needed.
+    s += fmt::format(
+        "    forces\n    {{\n        type            forces;\n        libs            (\"libforces.so\");\n"
+        "        writeControl    timeStep;\n        writeInterval   1;\n        patches         (vehicle);\n"
+        "        p               p;\n        U               {};\n        rho             rhoInf;\n"
+        "        rhoInf          {:.10g};\n        CofR            (0 0 0);\n    }}\n",
+        velocity, rho);
+    if (turbulent)
+      s += "    yPlus\n    {\n        type            yPlus;\n        libs            (\"libfieldFunctionObjects.so\");\n"
+           "        writeControl    writeTime;\n    }\n";
+  }
+  s += fmt::format(
+      "    residuals\n    {{\n        type            solverInfo;\n        libs            (\"libutilityFunctionObjects.so\");\n"
+      "        fields          ({} p{});\n    }}\n}}\n",
+      velocity, turbulent ? " k omega" : "");
+  return s;
+}
+
+std::string fvSchemes(const std::string& velocity, bool turbulent) {
+  // The robust external-aerodynamics set of notes §5: limited gradients, bounded linear-upwind
+  // momentum, first-order turbulence convection (a coarse snappy mesh does not converge with more).
+  std::string s = header("dictionary", "fvSchemes", "system");
+  s += "ddtSchemes { default steadyState; }\n\n"
+       "gradSchemes\n{\n    default         Gauss linear;\n    grad(" +
+       velocity +
+       ")         cellLimited Gauss linear 1;\n    grad(k)         cellLimited Gauss linear 1;\n"
+       "    grad(omega)     cellLimited Gauss linear 1;\n}\n\n"
+       "divSchemes\n{\n    default         none;\n    div(phi," +
+       velocity + ")      bounded Gauss linearUpwind grad(" + velocity + ");\n";
+  if (turbulent) s += "    div(phi,k)      bounded Gauss upwind;\n    div(phi,omega)  bounded Gauss upwind;\n";
+  s += "    div((nuEff*dev2(T(grad(" + velocity +
+       "))))) Gauss linear;\n    div(div(phi,U)) Gauss linear;\n}\n\n"
+       "laplacianSchemes { default Gauss linear limited corrected 0.5; }\n\n"
+       "interpolationSchemes { default linear; }\n\nsnGradSchemes { default limited corrected 0.5; }\n\n"
+       "wallDist { method meshWave; }\n";
+  return s;
+}
+
+std::string fvSolution(const std::string& velocity, bool turbulent) {
+  std::string s = header("dictionary", "fvSolution", "system");
+  const std::string others = turbulent ? "(" + velocity + "|k|omega)" : velocity;
+  s += "solvers\n{\n"
+       "    p\n    {\n        solver          GAMG;\n        smoother        GaussSeidel;\n"
+       "        tolerance       1e-7;\n        relTol          0.05;\n    }\n"
+       "    Phi\n    {\n        $p;\n        relTol          0.01;\n    }\n"
+       "    \"" + others + "\"\n    {\n        solver          smoothSolver;\n        smoother        symGaussSeidel;\n"
+       "        tolerance       1e-8;\n        relTol          0.1;\n    }\n}\n\n"
+       // SIMPLEC (consistent) with the relaxation of notes §5.
+       "SIMPLE\n{\n    consistent      yes;\n    nNonOrthogonalCorrectors 0;\n}\n\n"
+       "potentialFlow\n{\n    nNonOrthogonalCorrectors 3;\n}\n\n"
+       // U 0.7, k and ω 0.5: the AFF-8 coarse drift runs need more relaxation than notes §5's 0.9/0.7.
+       "relaxationFactors\n{\n    fields { p 1; }\n    equations\n    {\n        " + velocity +
+       " 0.7;\n        k 0.5;\n        omega 0.5;\n    }\n}\n";
+  return s;
+}
+
+std::string transportProperties(double nu) {
+  return header("dictionary", "transportProperties", "constant") +
+         fmt::format("transportModel  Newtonian;\nnu              {:.10g};\n", nu);
+}
+
+std::string turbulenceProperties(bool turbulent) {
+  return header("dictionary", "turbulenceProperties", "constant") +
+         (turbulent ? "simulationType  RAS;\nRAS\n{\n    RASModel        kOmegaSST;\n    turbulence      on;\n"
+                      "    printCoeffs     off;\n}\n"
+                    : "simulationType  laminar;\n");
+}
+
+std::string decomposeParDict(int processes) {
+  // Hierarchical slabs along the body axis (Debian's v1912 ships scotch only as a stub).
+  const int n = std::max(1, processes);
+  const Eigen::Vector3i split = n % 4 == 0 && n >= 8 ? Eigen::Vector3i(n / 4, 2, 2)
+                                : n % 2 == 0 && n >= 4 ? Eigen::Vector3i(n / 2, 2, 1)
+                                                       : Eigen::Vector3i(n, 1, 1);
+  return header("dictionary", "decomposeParDict", "system") +
+         fmt::format("numberOfSubdomains {};\nmethod          hierarchical;\ncoeffs\n{{\n    n               ({} {} {});\n"
+                     "    order           xyz;\n}}\n",
+                     n, split.x(), split.y(), split.z());
+}
+
+// The rotating frame of the arm about the body origin: SRFProperties with Ω, and the seed's
+// uniform source −Ω×(Ω×R₀) = −Ω×V_B (the centripetal acceleration of the body origin, with the
+// sign that cancels it), as a stock semiImplicitSource in kinematic units [m/s²].
+std::string srfProperties(const Eigen::Vector3d& Omega) {
+  const double w = Omega.norm();
+  const Eigen::Vector3d axis = Omega / w;
+  return header("dictionary", "SRFProperties", "constant") +
+         fmt::format("SRFModel        rpm;\norigin          (0 0 0);\naxis            {};\nrpmCoeffs\n{{\n"
+                     "    rpm             {:.12g};\n}}\n",
+                     vec(axis), w * 60 / (2 * kPi));
+}
+
+std::string armSource(const Eigen::Vector3d& Omega, const Eigen::Vector3d& VB, bool withSource) {
+  std::string s = header("dictionary", "fvOptions", "constant");
+  if (!withSource) return s + "// the arm's centripetal source is left out (check case)\n";
+  const Eigen::Vector3d f = -Omega.cross(VB);
+  s += fmt::format(
+      "armCentripetalSource\n{{\n    type            vectorSemiImplicitSource;\n    active          yes;\n"
+      "    selectionMode   all;\n    volumeMode      specific;\n    injectionRateSuSp\n    {{\n"
+      "        Urel            ({} 0);\n    }}\n}}\n",
+      vec(f));
+  return s;
+}
+
+struct FlowFields {
+  bool rotating = false;        ///< SRF (Urel) instead of U
+  Eigen::Vector3d onset;        ///< far-field velocity relative to the body (no rotation) [m/s]
+  double speed = 1, nu = 1e-6;  ///< for the turbulence far-field values
+  bool turbulent = true;
+  double intensity = 0.005, viscosityRatio = 5;
+  bool body = true;  ///< a vehicle patch group exists
+};
+
+void writeInitialFields(const fs::path& dir, const FlowFields& f) {
+  const std::string U = f.rotating ? "Urel" : "U";
+  const std::string wall = "    vehicle\n    {\n";
+  {
+    std::string s = header("volVectorField", U, "0") + "dimensions      [0 1 -1 0 0 0 0];\n\n";
+    s += "internalField   uniform " + vec(f.onset) + ";\n\nboundaryField\n{\n" + kConstraintTypes;
+    if (f.rotating)
+      // Still water seen from the frame: −V_B − Ω×r on every far-field face (inflow fixed,
+      // outflow zero-gradient); UInf is the far-field velocity without the rotation part.
+      s += "    farfield\n    {\n        type            SRFFreestreamVelocity;\n        UInf            " +
+           vec(f.onset) + ";\n        relative        no;\n        value           uniform " + vec(f.onset) +
+           ";\n    }\n";
+    else
+      s += "    farfield\n    {\n        type            freestreamVelocity;\n        freestreamValue uniform " +
+           vec(f.onset) + ";\n    }\n";
+    if (f.body) s += wall + "        type            noSlip;\n    }\n";
+    writeText(dir / "0" / U, s + "}\n");
+  }
+  {
+    std::string s = header("volScalarField", "p", "0") + "dimensions      [0 2 -2 0 0 0 0];\n\n";
+    s += "internalField   uniform 0;\n\nboundaryField\n{\n" + std::string(kConstraintTypes);
+    if (f.rotating)
+      s += "    farfield\n    {\n        type            fixedValue;\n        value           uniform 0;\n    }\n";
+    else
+      s += "    farfield\n    {\n        type            freestreamPressure;\n        freestreamValue uniform 0;\n"
+           "    }\n";
+    if (f.body) s += wall + "        type            zeroGradient;\n    }\n";
+    writeText(dir / "0" / "p", s + "}\n");
+  }
+  if (!f.turbulent) return;
+  const double k = 1.5 * std::pow(f.intensity * f.speed, 2);
+  const double omega = k / (f.nu * f.viscosityRatio);
+  auto scalar = [&](const std::string& name, const std::string& dims, double value, const std::string& wallType) {
+    std::string s = header("volScalarField", name, "0") + "dimensions      " + dims + ";\n\n";
+    s += fmt::format("internalField   uniform {:.10g};\n\nboundaryField\n{{\n", value) + kConstraintTypes;
+    if (name == "nut")
+      s += "    farfield\n    {\n        type            calculated;\n        value           uniform 0;\n    }\n";
+    else
+      s += fmt::format(
+          "    farfield\n    {{\n        type            inletOutlet;\n        inletValue      uniform {:.10g};\n"
+          "        value           uniform {:.10g};\n    }}\n",
+          value, value);
+    if (f.body) s += wall + "        type            " + wallType + ";\n        value           uniform " +
+                     fmt::format("{:.10g}", name == "nut" ? 0.0 : value) + ";\n    }\n";
+    writeText(dir / "0" / name, s + "}\n");
+  };
+  scalar("k", "[0 2 -2 0 0 0 0]", k, "kqRWallFunction");
+  scalar("omega", "[0 0 -1 0 0 0 0]", omega, "omegaWallFunction");
+  scalar("nut", "[0 2 -1 0 0 0 0]", f.turbulent ? 0.0 : 0.0, "nutUSpaldingWallFunction");
+}
+
+// Solid names of an ASCII STL (snappy turns each into the patch vehicle_<name>).
+std::vector<std::string> stlSolids(const fs::path& stl) {
+  std::vector<std::string> names;
+  std::ifstream in(stl);
+  for (std::string l; std::getline(in, l);)
+    if (l.rfind("solid ", 0) == 0) names.push_back(l.substr(6));
+  return names;
+}
+
+}  // namespace
+
+// ---- presets and options ----------------------------------------------------------------------
+
+FoamMeshSpec foamMeshPreset(const std::string& name) {
+  FoamMeshSpec s;
+  s.name = name;
+  if (name == "coarse") {  // SUBOFF: hull cells 25 mm, ≈ 0.2–0.3 M cells
+    s.hullLevel[0] = 5, s.hullLevel[1] = 6;
+    s.appendageLevel[0] = 6, s.appendageLevel[1] = 7;
+    s.featureLevel = 6;
+    s.layers = 8;
+    s.firstLayerYPlus = 100;
+    return s;
+  }
+  if (name == "medium") {  // hull cells 13 mm, ≈ 1–2 M cells
+    s.hullLevel[0] = 6, s.hullLevel[1] = 7;
+    s.appendageLevel[0] = 7, s.appendageLevel[1] = 8;
+    s.featureLevel = 8;
+    s.nearLevel = 3, s.wakeLevel = 3;
+    s.layers = 12;
+    s.firstLayerYPlus = 50;
+    s.expansion = 1.2;
+    s.maxCells = 20000000;
+    return s;
+  }
+  if (name == "fine") {  // the seed's scale (~2e7 cells): a cluster job
+    s.backgroundCell = 0.8;
+    s.hullLevel[0] = 6, s.hullLevel[1] = 7;
+    s.appendageLevel[0] = 7, s.appendageLevel[1] = 8;
+    s.featureLevel = 8;
+    s.nearLevel = 4, s.wakeLevel = 4;
+    s.layers = 20;
+    s.firstLayerYPlus = 30;
+    s.expansion = 1.2;
+    s.maxCells = 60000000;
+    return s;
+  }
+  throw std::invalid_argument("mesh preset '" + name + "': expected coarse, medium or fine");
+}
+
+void OpenFoamOptions::validate() const {
+  auto bad = [](const std::string& field, const std::string& why) {
+    throw std::invalid_argument("openfoam." + field + ": " + why);
+  };
+  if (processes < 1) bad("processes", "must be at least 1");
+  if (iterations < 10) bad("iterations", "must be at least 10");
+  if (window < 2 || window > iterations) bad("window", "must be between 2 and the number of iterations");
+  if (!(forceBand > 0)) bad("force_band", "must be positive");
+  if (!(turbulenceIntensity > 0 && turbulenceIntensity < 0.5)) bad("turbulence_intensity", "must be in (0, 0.5)");
+  if (!(viscosityRatio > 0)) bad("viscosity_ratio", "must be positive");
+  if (!(designSpeed > 0)) bad("design_speed", "must be positive");
+  if (!(mesh.backgroundCell > 0) || mesh.hullLevel[0] > mesh.hullLevel[1] || mesh.layers < 0)
+    bad("mesh", "background cell must be positive, levels (min <= max), layers >= 0");
+  if (workDir.empty()) bad("work_dir", "must not be empty");
+}
+
+std::string foamCaseName(const CaptiveCondition& c) {
+  if (c.test == "straight") return fmt::format("straight_u{:05.2f}", c.speed);
+  if (c.test == "drift") return fmt::format("drift_{}_u{:05.2f}", signedTag(c.drift * kDeg), c.speed);
+  if (c.test == "incidence") return fmt::format("incidence_{}_u{:05.2f}", signedTag(c.incidence * kDeg), c.speed);
+  if (c.test == "arm_yaw" || c.test == "arm_pitch")
+    return fmt::format("{}_R{:05.2f}_u{:05.2f}", c.test, c.armRadius, c.speed);
+  if (c.test == "rudder") return fmt::format("rudder_{}_u{:05.2f}", signedTag(c.rudder * kDeg), c.speed);
+  if (c.test == "stern_planes") return fmt::format("stern_planes_{}_u{:05.2f}", signedTag(c.sternPlanes * kDeg), c.speed);
+  return fmt::format("{}_b{}_a{}_R{:05.2f}_r{}_s{}_u{:05.2f}", c.test, signedTag(c.drift * kDeg),
+                     signedTag(c.incidence * kDeg), c.armRadius, signedTag(c.rudder * kDeg),
+                     signedTag(c.sternPlanes * kDeg), c.speed);
+}
+
+std::string foamMeshName(const CaptiveCondition& c) {
+  if (c.rudder == 0 && c.sternPlanes == 0 && c.bowPlanes == 0) return "mesh_undeflected";
+  return fmt::format("mesh_r{}_s{}_b{}", signedTag(c.rudder * kDeg), signedTag(c.sternPlanes * kDeg),
+                     signedTag(c.bowPlanes * kDeg));
+}
+
+Eigen::Vector3d armRelativeVelocity(const CaptiveCondition& arm, const Eigen::Vector3d& r) {
+  return -arm.velocity() - arm.rotation().cross(r);
+}
+
+// ---- force files --------------------------------------------------------------------------------
+
+namespace {
+
+// Numbers of a data line with the parentheses removed.
+std::vector<double> numbers(std::string line) {
+  for (char& ch : line)
+    if (ch == '(' || ch == ')' || ch == '\t' || ch == ',') ch = ' ';
+  std::istringstream in(line);
+  std::vector<double> v;
+  for (std::string tok; in >> tok;) {
+    char* end = nullptr;
+    const double x = std::strtod(tok.c_str(), &end);
+    v.push_back(end && *end == '\0' ? x : std::numeric_limits<double>::quiet_NaN());
+  }
+  return v;
+}
+
+// The newest of name.dat, name_0.dat, name_1.dat … in a folder (v1912 suffixes reruns).
+fs::path newestDat(const fs::path& dir, const std::string& name) {
+  fs::path best;
+  int bestIndex = -2;
+  if (!fs::exists(dir)) return best;
+  const std::regex re(name + R"((_(\d+))?\.dat)");
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string f = e.path().filename().string();
+    if (!std::regex_match(f, m, re)) continue;
+    const int index = m[2].matched ? std::stoi(m[2].str()) : -1;
+    if (index > bestIndex) bestIndex = index, best = e.path();
+  }
+  return best;
+}
+
+std::map<double, Eigen::Vector3d> readVectorSeries(const fs::path& file) {
+  std::map<double, Eigen::Vector3d> s;
+  std::ifstream in(file);
+  for (std::string l; std::getline(in, l);) {
+    if (l.empty() || l[0] == '#') continue;
+    const auto v = numbers(l);
+    if (v.size() < 4) continue;
+    s[v[0]] = {v[1], v[2], v[3]};  // total first (v1912: total, pressure, viscous)
+  }
+  return s;
+}
+
+// The newest file `name` under postProcessing/<object>/<startTime>/ (the latest restart).
+fs::path newestOutput(const fs::path& caseDir, const std::string& object, const std::string& name) {
+  const fs::path root = caseDir / "postProcessing" / object;
+  fs::path best;
+  double bestTime = -1;
+  if (!fs::exists(root)) return best;
+  for (const auto& e : fs::directory_iterator(root)) {
+    char* end = nullptr;
+    const double t = std::strtod(e.path().filename().c_str(), &end);
+    if (end && *end == '\0' && t > bestTime && !newestDat(e.path(), name).empty())
+      bestTime = t, best = newestDat(e.path(), name);
+  }
+  return best;
+}
+
+// Diagnostics of a finished run: the last initial residual of each equation (solverInfo) and
+// the mean y+ per wall patch at the last write (yPlus), as text for the run's notes.
+std::string runDiagnostics(const fs::path& caseDir) {
+  std::string out;
+  if (const fs::path f = newestOutput(caseDir, "residuals", "solverInfo"); !f.empty()) {
+    std::ifstream in(f);
+    std::vector<std::string> names;
+    std::string last;
+    for (std::string l; std::getline(in, l);) {
+      if (l.rfind("# Time", 0) == 0) {
+        std::istringstream h(l.substr(1));
+        for (std::string w; h >> w;) names.push_back(w);
+      } else if (!l.empty() && l[0] != '#') {
+        last = l;
+      }
+    }
+    std::istringstream v(last);
+    std::vector<std::string> cols;
+    for (std::string w; v >> w;) cols.push_back(w);
+    std::string r;
+    for (std::size_t i = 0; i < names.size() && i < cols.size(); ++i)
+      if (names[i].size() > 8 && names[i].substr(names[i].size() - 8) == "_initial")
+        r += fmt::format(" {} {:.1e}", names[i].substr(0, names[i].size() - 8), std::strtod(cols[i].c_str(), nullptr));
+    if (!r.empty()) out += "last initial residuals" + r;
+  }
+  if (const fs::path f = newestOutput(caseDir, "yPlus", "yPlus"); !f.empty()) {
+    std::ifstream in(f);
+    std::map<std::string, double> mean;
+    for (std::string l; std::getline(in, l);) {
+      if (l.empty() || l[0] == '#') continue;
+      std::istringstream row(l);
+      double t, lo, hi, avg;
+      std::string patch;
+      if (row >> t >> patch >> lo >> hi >> avg) mean[patch] = avg;
+    }
+    std::string r;
+    for (const auto& [patch, avg] : mean) r += fmt::format(" {} {:.0f}", patch, avg);
+    if (!r.empty()) out += (out.empty() ? "" : "; ") + std::string("mean y+") + r;
+  }
+  return out;
+}
+
+}  // namespace
+
+FoamForceHistory readFoamForces(const fs::path& caseDir, const std::string& name) {
+  const fs::path root = caseDir / "postProcessing" / name;
+  if (!fs::exists(root)) throw std::runtime_error(root.string() + ": no force output (the solver wrote none)");
+  std::vector<std::pair<double, fs::path>> starts;
+  for (const auto& e : fs::directory_iterator(root))
+    if (e.is_directory()) {
+      char* end = nullptr;
+      const double t = std::strtod(e.path().filename().c_str(), &end);
+      if (end && *end == '\0') starts.push_back({t, e.path()});
+    }
+  std::sort(starts.begin(), starts.end());
+  std::map<double, Vector6d> merged;  // later restarts override overlapping iterations
+  for (const auto& [t0, dir] : starts) {
+    const fs::path force = newestDat(dir, "force"), moment = newestDat(dir, "moment");
+    if (!force.empty() && !moment.empty()) {
+      const auto F = readVectorSeries(force), M = readVectorSeries(moment);
+      for (const auto& [t, f] : F) {
+        const auto it = M.find(t);
+        if (it == M.end()) continue;
+        Vector6d x;
+        x << f, it->second;
+        merged[t] = x;
+      }
+      continue;
+    }
+    // Foundation / older ESI layout: time ((Fp) (Fv) [(Fpor)]) ((Mp) (Mv) [(Mpor)]).
+    const fs::path old = newestDat(dir, "forces");
+    if (old.empty()) continue;
+    std::ifstream in(old);
+    for (std::string l; std::getline(in, l);) {
+      if (l.empty() || l[0] == '#') continue;
+      const auto v = numbers(l);
+      if (v.size() != 13 && v.size() != 19) continue;
+      const int g = (v.size() - 1) / 6;  // vectors per group (2 or 3)
+      Vector6d x = Vector6d::Zero();
+      for (int k = 0; k < g; ++k)
+        for (int i = 0; i < 3; ++i) x[i] += v[1 + 3 * k + i], x[3 + i] += v[1 + 3 * g + 3 * k + i];
+      merged[v[0]] = x;
+    }
+  }
+  if (merged.empty()) throw std::runtime_error(root.string() + ": no force data in any force.dat/moment.dat");
+  FoamForceHistory h;
+  for (const auto& [t, x] : merged) h.time.push_back(t), h.loads.push_back(x);
+  return h;
+}
+
+FoamConvergence judgeFoamConvergence(const FoamForceHistory& h, int window, double tolerance, double forceScale,
+                                     double momentScale) {
+  FoamConvergence c;
+  c.iterations = int(h.loads.size());
+  c.window = std::min<int>(window, c.iterations);
+  if (c.window == 0) {
+    c.finite = false;
+    return c;
+  }
+  Vector6d lo = Vector6d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int i = c.iterations - c.window; i < c.iterations; ++i) {
+    const auto& x = h.loads[i];
+    if (!x.allFinite()) c.finite = false;
+    c.mean += x / c.window;
+    lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  }
+  c.band = hi - lo;
+  c.converged = c.finite && c.window == window;
+  for (int k = 0; k < 6; ++k) {
+    const double floor = 1e-3 * (k < 3 ? forceScale : momentScale);
+    if (!(c.band[k] <= tolerance * std::max(std::abs(c.mean[k]), floor))) c.converged = false;
+  }
+  return c;
+}
+
+std::vector<Eigen::Vector3d> readFoamVectorField(const fs::path& file) {
+  const std::string text = readFile(file);
+  if (text.empty()) throw std::runtime_error(file.string() + ": missing or empty");
+  std::vector<Eigen::Vector3d> v;
+  const auto at = text.find("internalField");
+  if (at == std::string::npos) throw std::runtime_error(file.string() + ": no internalField");
+  const auto eol = text.find(';', at);
+  const std::string head = text.substr(at, eol - at);
+  if (head.find("uniform") != std::string::npos && head.find("nonuniform") == std::string::npos) {
+    const auto x = numbers(head.substr(head.find("uniform") + 7));
+    v.push_back({x.at(0), x.at(1), x.at(2)});
+    return v;
+  }
+  // nonuniform List<vector> N ( (x y z) ... );
+  std::size_t pos = text.find('(', text.find("List<vector>", at));
+  std::istringstream count(text.substr(text.find("List<vector>", at) + 12));
+  std::size_t n = 0;
+  count >> n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto a = text.find('(', pos + 1), b = text.find(')', a);
+    if (a == std::string::npos || b == std::string::npos) break;
+    const auto x = numbers(text.substr(a + 1, b - a - 1));
+    if (x.size() != 3) break;
+    v.push_back({x[0], x[1], x[2]});
+    pos = b;
+  }
+  if (v.size() != n) throw std::runtime_error(file.string() + ": internalField list truncated");
+  return v;
+}
+
+// ---- the rotating-frame check ----------------------------------------------------------------
+
+void writeRotatingFrameCheckCase(const fs::path& dir, const CaptiveCondition& arm, double boxSize, int cells,
+                                 int iterations, bool withSource) {
+  const Eigen::Vector3d h = Eigen::Vector3d::Constant(boxSize / 2);
+  writeText(dir / "system" / "blockMeshDict", blockMeshDict(-h, h, Eigen::Vector3i::Constant(cells)));
+  writeText(dir / "system" / "controlDict", controlDict("SRFSimpleFoam", iterations, "Urel", 1000, false, false));
+  writeText(dir / "system" / "fvSchemes", fvSchemes("Urel", false));
+  writeText(dir / "system" / "fvSolution", fvSolution("Urel", false));
+  writeText(dir / "constant" / "transportProperties", transportProperties(1e-6));
+  writeText(dir / "constant" / "turbulenceProperties", turbulenceProperties(false));
+  writeText(dir / "constant" / "SRFProperties", srfProperties(arm.rotation()));
+  writeText(dir / "constant" / "fvOptions", armSource(arm.rotation(), arm.velocity(), withSource));
+  FlowFields f;
+  f.rotating = true;
+  f.onset = -arm.velocity();
+  f.speed = arm.speed;
+  f.turbulent = false;
+  f.body = false;
+  writeInitialFields(dir, f);
+  writeText(dir / "Allrun", scriptPrologue("body-free rotating-frame check (SRFSimpleFoam)", 1) +
+                                "step blockMesh blockMesh\nstep SRFSimpleFoam SRFSimpleFoam\n"
+                                "step writeCellCentres postProcess -func writeCellCentres -latestTime\n"
+                                "touch .manta_done\n");
+}
+
+// ---- the solver ---------------------------------------------------------------------------------
+
+namespace {
+
+class OpenFoamCaptiveSolver final : public CaptiveSolver {
+ public:
+  OpenFoamCaptiveSolver(const Vehicle& v, const MeshOptions& surface, const OpenFoamOptions& o,
+                        const CaptiveReference& ref)
+      : vehicle_(v), surface_(surface), options_(o), ref_(ref) {
+    vehicle_.validate();
+    surface_.validate();
+    options_.validate();
+    frame_ = bodyFrame(vehicle_, ref_.originAftOfNose);
+  }
+
+  std::string name() const override { return "openfoam"; }
+
+  CaptiveResult run(const CaptiveCondition& c) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    const fs::path meshDir = options_.workDir / foamMeshName(c), caseDir = options_.workDir / foamCaseName(c);
+    const bool collect = options_.mode == OpenFoamOptions::Mode::Collect;
+    const bool prepare = options_.mode == OpenFoamOptions::Mode::Prepare;
+    if (!collect) {
+      if (!fs::exists(meshDir / "Allrun")) writeMeshCase(meshDir, c);
+      if (!fs::exists(caseDir / "Allrun")) writeRunCase(caseDir, meshDir, c);
+    }
+    if (prepare) fail(caseDir, "prepared; run its Allrun (after " + meshDir.string() + "/Allrun)", true);
+    if (!fs::exists(caseDir / ".manta_done")) {
+      if (collect) fail(caseDir, "not finished (no .manta_done): run its Allrun first", true);
+      if (!fs::exists(meshDir / ".manta_done")) {
+        std::cerr << fmt::format("\n  meshing {} (blockMesh, snappyHexMesh, checkMesh) …\n", meshDir.string())
+                  << std::flush;
+        if (runAllrun(meshDir, options_.processes) != 0) fail(meshDir, "meshing failed\n" + logTail(meshDir));
+      }
+      checkMeshLog(meshDir);
+      std::cerr << fmt::format("  running {} ({} iterations, {} rank{}) …\n", caseDir.string(), options_.iterations,
+                               options_.processes, options_.processes > 1 ? "s" : "")
+                << std::flush;
+      if (runAllrun(caseDir, options_.processes) != 0) fail(caseDir, "solver failed\n" + logTail(caseDir));
+    }
+    return collectCase(caseDir, meshDir, c, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+
+ private:
+  [[noreturn]] static void fail(const fs::path& dir, const std::string& what, bool pending = false) {
+    CaptiveRunFailure f(dir.string() + ": " + what);
+    f.caseName = dir.string();
+    f.pending = pending;
+    throw f;
+  }
+
+  // checkMesh: topological errors and negative volumes fail the mesh; quality warnings (a few
+  // skewed faces are normal for snappy) are reported in the run notes.
+  void checkMeshLog(const fs::path& meshDir) const {
+    const std::string log = readFile(meshDir / "log.checkMesh");
+    if (log.empty()) fail(meshDir, "no log.checkMesh (meshing did not finish)");
+    for (const char* fatal : {"***Zero or negative cell volume", "***Open cells", "***Wrong orientation",
+                              "***Number of edges not aligned", "Number of regions: 2", "***Faces not in upper"})
+      if (log.find(fatal) != std::string::npos)
+        fail(meshDir, std::string("checkMesh failed: ") + fatal + " (see " + (meshDir / "log.checkMesh").string() + ")");
+  }
+
+  static long cellCount(const fs::path& meshDir) {
+    std::ifstream in(meshDir / "log.checkMesh");
+    for (std::string l; std::getline(in, l);)
+      if (auto p = l.find("cells:"); p != std::string::npos && l.find("    cells:") == 0)
+        return std::stol(l.substr(p + 6));
+    return 0;
+  }
+
+  void writeMeshCase(const fs::path& dir, const CaptiveCondition& c) const {
+    const auto& m = options_.mesh;
+    const double L = frame_.length, D = frame_.diameter;
+    // Vehicle surface in body axes about the moment origin (geometry frame: origin at the nose).
+    SurfaceMesh surf = buildMesh(deflected(vehicle_, c), surface_);
+    for (auto& p : surf.vertices) p.x() += ref_.originAftOfNose;
+    fs::create_directories(dir / "constant" / "triSurface");
+    writeStlAscii(surf, dir / "constant" / "triSurface" / "vehicle.stl");
+    const auto solids = stlSolids(dir / "constant" / "triSurface" / "vehicle.stl");
+
+    // Background box 17 L × 28 D × 28 D (seed), 5 L of it ahead of the nose; cubic cells.
+    const double d0 = m.backgroundCell * D;
+    Eigen::Vector3d lo(frame_.tailX - 11 * L, -14 * D, -14 * D), hi(frame_.noseX + 5 * L, 14 * D, 14 * D);
+    Eigen::Vector3i n;
+    for (int i = 0; i < 3; ++i) {
+      n[i] = std::max(4, int(std::lround((hi[i] - lo[i]) / d0)));
+      const double extra = n[i] * d0 - (hi[i] - lo[i]);
+      lo[i] -= extra / 2, hi[i] += extra / 2;
+    }
+    writeText(dir / "system" / "blockMeshDict", blockMeshDict(lo, hi, n));
+    // Pre-refinement (refineHexMesh, which keeps snappy's cell levels): snappy's surface
+    // refinement only sees cells whose centre-to-centre lines cross the surface, so a body
+    // thinner than the background cells would be missed. Each pass halves the cells in a
+    // cylinder one and a half cells wider than the body until they are at most D/3.
+    std::string preRefine;
+    int passes = 0;
+    for (double cell = d0; cell > D / 3 && passes < 6; cell /= 2, ++passes) {
+      const double margin = 1.5 * cell + 0.25 * D;
+      writeText(dir / "system" / fmt::format("topoSetDict.pre{}", passes),
+                header("dictionary", "topoSetDict", "system") +
+                    fmt::format("actions\n(\n    {{\n        name    near;\n        type    cellSet;\n"
+                                "        action  new;\n        source  cylinderToCell;\n        p1      ({:.6g} 0 0);\n"
+                                "        p2      ({:.6g} 0 0);\n        radius  {:.6g};\n    }}\n);\n",
+                                frame_.noseX + margin, frame_.tailX - margin, 0.5 * D + margin));
+      preRefine += fmt::format(
+          "step topoSet.pre{0} topoSet -dict system/topoSetDict.pre{0}\n"
+          "step refineHexMesh.pre{0} refineHexMesh near -overwrite\n"
+          "if [ -d 0/polyMesh ]; then rm -rf constant/polyMesh && mv 0/polyMesh constant/ && rm -rf 0; fi\n",
+          passes);
+    }
+    writeText(dir / "system" / "controlDict", controlDict("snappyHexMesh", 1, "U", ref_.rho, false, false));
+    writeText(dir / "system" / "fvSchemes", fvSchemes("U", options_.turbulent));
+    writeText(dir / "system" / "fvSolution", fvSolution("U", options_.turbulent));
+    writeText(dir / "system" / "decomposeParDict", decomposeParDict(options_.processes));
+    writeText(dir / "system" / "meshQualityDict",
+              header("dictionary", "meshQualityDict", "system") + "#includeEtc \"caseDicts/meshQualityDict\"\n");
+    writeText(dir / "system" / "surfaceFeatureExtractDict",
+              header("dictionary", "surfaceFeatureExtractDict", "system") +
+                  "vehicle.stl\n{\n    extractionMethod    extractFromSurface;\n    includedAngle       150;\n"
+                  "    subsetFeatures\n    {\n        nonManifoldEdges    no;\n        openEdges           yes;\n"
+                  "    }\n    writeObj            no;\n}\n");
+
+    // First layer: y+ target at the design speed from the ITTC-1957 friction line,
+    // u_τ = U √(C_f/2); a wall-function mesh wants the first centre at y+ ≈ 30–100 (notes §4).
+    const double Re = options_.designSpeed * L / ref_.nu;
+    const double Cf = 0.075 / std::pow(std::log10(Re) - 2, 2);
+    const double utau = options_.designSpeed * std::sqrt(Cf / 2);
+    const double firstLayer = 2 * m.firstLayerYPlus * ref_.nu / utau;
+    // Layers relative to the local surface cell (absolute sub-millimetre layers under
+    // 25 mm cells collapse in snappy): the outer layer is half a surface cell and the count is
+    // what brings the first layer down to the y+ target, within the preset's maximum. Laminar
+    // runs use 3 layers to resolve the boundary layer.
+    const double surfaceCell = d0 / std::pow(2.0, m.hullLevel[0]);
+    int layers = m.layers;
+    if (options_.turbulent && m.layers > 0)
+      layers = std::clamp(1 + int(std::ceil(std::log(0.5 * surfaceCell / firstLayer) / std::log(m.expansion))), 2,
+                          m.layers);
+    else if (m.layers > 0)
+      layers = std::min(m.layers, 3);
+
+    std::string s = header("dictionary", "snappyHexMeshDict", "system");
+    s += fmt::format("castellatedMesh true;\nsnap            true;\naddLayers       {};\n\n", m.layers > 0);
+    s += fmt::format("// first layer {:.3g} mm for y+ {} at {} m/s (ITTC-1957 C_f); surface cells {:.3g} mm\n\n",
+                     1e3 * 0.5 * surfaceCell / std::pow(m.expansion, std::max(0, (options_.turbulent ? layers : 0) - 1)),
+                     m.firstLayerYPlus, options_.designSpeed, 1e3 * surfaceCell);
+    s += "geometry\n{\n    vehicle.stl\n    {\n        type triSurfaceMesh;\n        name vehicle;\n"
+         "        regions\n        {\n";
+    for (const auto& r : solids) s += "            " + r + " { name " + r + "; }\n";
+    s += "        }\n    }\n";
+    // Near-body and wake refinement: cylinders about the axis (the wake one wide enough for the
+    // ±14° drift and incidence of the seed matrix on the one mesh).
+    s += fmt::format("    near\n    {{\n        type searchableCylinder;\n        point1 ({:.6g} 0 0);\n"
+                     "        point2 ({:.6g} 0 0);\n        radius {:.6g};\n    }}\n",
+                     frame_.noseX + 0.1 * L, frame_.tailX - 0.3 * L, std::max(0.4 * L, 1.5 * D));
+    s += fmt::format("    wake\n    {{\n        type searchableCylinder;\n        point1 ({:.6g} 0 0);\n"
+                     "        point2 ({:.6g} 0 0);\n        radius {:.6g};\n    }}\n}}\n\n",
+                     frame_.noseX - 0.8 * L, frame_.tailX - 1.5 * L, std::max(0.3 * L, 1.0 * D));
+    s += fmt::format(
+        "castellatedMeshControls\n{{\n    maxLocalCells   {};\n    maxGlobalCells  {};\n    minRefinementCells 0;\n"
+        "    maxLoadUnbalance 0.10;\n    nCellsBetweenLevels 2;\n\n    features\n    (\n"
+        "        {{ file \"vehicle.eMesh\"; level {}; }}\n    );\n\n    refinementSurfaces\n    {{\n"
+        "        vehicle\n        {{\n            level ({} {});\n            patchInfo {{ type wall; inGroups (vehicle); }}\n"
+        "            regions\n            {{\n",
+        m.maxCells, m.maxCells, m.featureLevel, m.hullLevel[0], m.hullLevel[1]);
+    for (const auto& r : solids)
+      if (r != "hull")
+        s += fmt::format("                {} {{ level ({} {}); patchInfo {{ type wall; inGroups (vehicle); }} }}\n", r,
+                         m.appendageLevel[0], m.appendageLevel[1]);
+    // locationInMesh: in the water, off every background face (irrational-looking offsets).
+    const Eigen::Vector3d inside(frame_.noseX + 1.01234567 * L, 0.5123457 * D + 0.0123, 0.6234567 * D + 0.0171);
+    s += fmt::format(
+        "            }}\n        }}\n    }}\n\n    resolveFeatureAngle 30;\n\n    refinementRegions\n    {{\n"
+        "        near {{ mode inside; levels ((1e15 {})); }}\n        wake {{ mode inside; levels ((1e15 {})); }}\n    }}\n\n"
+        "    locationInMesh {};\n    allowFreeStandingZoneFaces true;\n}}\n\n",
+        m.nearLevel, m.wakeLevel, vec(inside));
+    s += "snapControls\n{\n    nSmoothPatch    3;\n    tolerance       2.0;\n    nSolveIter      100;\n"
+         "    nRelaxIter      5;\n    nFeatureSnapIter 10;\n    implicitFeatureSnap false;\n"
+         "    explicitFeatureSnap true;\n    multiRegionFeatureSnap false;\n}\n\n";
+    const std::string layerSize = "relativeSizes   true;\n    finalLayerThickness 0.5;\n    minThickness    0.05;";
+    s += fmt::format(
+        "addLayersControls\n{{\n    {}\n    layers\n    {{\n        \"vehicle.*\" {{ nSurfaceLayers {}; }}\n"
+        "    }}\n    expansionRatio  {};\n"
+        "    nGrow           0;\n    featureAngle    130;\n    slipFeatureAngle 30;\n    nRelaxIter      5;\n"
+        "    nSmoothSurfaceNormals 3;\n    nSmoothNormals  3;\n    nSmoothThickness 10;\n"
+        "    maxFaceThicknessRatio 0.5;\n    maxThicknessToMedialRatio 0.3;\n    minMedialAxisAngle 90;\n"
+        "    nBufferCellsNoExtrude 0;\n    nLayerIter      50;\n    nRelaxedIter    20;\n}}\n\n",
+        layerSize, layers, m.expansion);
+    s += "meshQualityControls\n{\n    #include \"meshQualityDict\"\n    relaxed { maxNonOrtho 75; }\n"
+         "    nSmoothScale    4;\n    errorReduction  0.75;\n}\n\nmergeTolerance 1e-6;\n";
+    writeText(dir / "system" / "snappyHexMeshDict", s);
+
+    writeText(dir / "Allrun",
+              scriptPrologue("mesh " + dir.filename().string() + " of " + vehicle_.name +
+                                 " (blockMesh, surfaceFeatureExtract, snappyHexMesh, checkMesh)",
+                             options_.processes) +
+                  "rm -rf constant/polyMesh processor*\n"
+                  "rm -rf 0\n"
+                  "step blockMesh blockMesh\n" + preRefine +
+                  "step surfaceFeatureExtract surfaceFeatureExtract\n"
+                  "if [ \"$NP\" -gt 1 ]; then\n"
+                  "  step decomposePar decomposePar -force\n"
+                  "  step snappyHexMesh $MPI snappyHexMesh -parallel -overwrite\n"
+                  "  step reconstructParMesh reconstructParMesh -constant\n"
+                  "  rm -rf processor*\n"
+                  "else\n"
+                  "  step snappyHexMesh snappyHexMesh -overwrite\n"
+                  "fi\n"
+                  "step checkMesh checkMesh -constant\n"
+                  "touch .manta_done\n");
+  }
+
+  void writeRunCase(const fs::path& dir, const fs::path& meshDir, const CaptiveCondition& c) const {
+    const bool rotating = c.rotation().norm() > 0;
+    const std::string U = rotating ? "Urel" : "U";
+    const std::string app = rotating ? "SRFSimpleFoam" : "simpleFoam";
+    writeText(dir / "system" / "controlDict",
+              controlDict(app, options_.iterations, U, ref_.rho, true, options_.turbulent));
+    writeText(dir / "system" / "fvSchemes", fvSchemes(U, options_.turbulent));
+    writeText(dir / "system" / "fvSolution", fvSolution(U, options_.turbulent));
+    writeText(dir / "system" / "decomposeParDict", decomposeParDict(options_.processes));
+    writeText(dir / "constant" / "transportProperties", transportProperties(ref_.nu));
+    writeText(dir / "constant" / "turbulenceProperties", turbulenceProperties(options_.turbulent));
+    if (rotating) {
+      writeText(dir / "constant" / "SRFProperties", srfProperties(c.rotation()));
+      writeText(dir / "constant" / "fvOptions", armSource(c.rotation(), c.velocity(), true));
+    }
+    FlowFields f;
+    f.rotating = rotating;
+    f.onset = -c.velocity();  // the water relative to the body (drift and incidence turn it)
+    f.speed = c.speed;
+    f.nu = ref_.nu;
+    f.turbulent = options_.turbulent;
+    f.intensity = options_.turbulenceIntensity;
+    f.viscosityRatio = options_.viscosityRatio;
+    writeInitialFields(dir, f);
+    // The condition, for a person reading the folder and for --collect.
+    writeText(dir / "manta_condition.txt", captiveCsvHeader() + [&] {
+      CaptiveResult r;
+      r.condition = c;
+      r.solver = "openfoam";
+      return captiveCsvRow(r);
+    }());
+    const std::string mesh = fs::relative(meshDir, dir).string();
+    // The runs start from the uniform onset flow. potentialFoam's initial field (singular at the
+    // fins' sharp trailing edges) made simpleFoam diverge within ten iterations at 4° drift on
+    // the coarse AFF-8 mesh; from the uniform field the same run converges.
+    const std::string init;
+    writeText(dir / "Allrun",
+              scriptPrologue(app + " run " + dir.filename().string() + " of " + vehicle_.name, options_.processes) +
+                  "if [ ! -f constant/polyMesh/faces ]; then\n"
+                  "  [ -f " + mesh + "/.manta_done ] || { echo \"manta: mesh " + mesh +
+                  " not made: run " + mesh + "/Allrun first\" >&2; exit 2; }\n"
+                  "  rm -rf constant/polyMesh && cp -r " + mesh + "/constant/polyMesh constant/\n"
+                  // snappy's refinement history is not needed by the solver, and v1912's
+                  // decomposePar crashes reading it.
+                  "  rm -f constant/polyMesh/{cellLevel,pointLevel,level0Edge,refinementHistory,surfaceIndex}\n"
+                  "fi\n"
+                  "if [ \"$NP\" -gt 1 ]; then\n"
+                  "  if [ ! -f .manta_decomposed ]; then\n"
+                  "    step decomposePar decomposePar -force\n"
+                  "    touch .manta_decomposed\n"
+                  "  fi\n" +
+                  (init.empty() ? "" : "  ls -d processor0/[1-9]* > /dev/null 2>&1 || step potentialFoam $MPI " + init + " -parallel\n") +
+                  "  step " + app + " $MPI " + app + " -parallel\n"
+                  "else\n" +
+                  (init.empty() ? "" : "  ls -d [1-9]* > /dev/null 2>&1 || step potentialFoam " + init + "\n") +
+                  "  step " + app + " " + app + "\n"
+                  "fi\n"
+                  "touch .manta_done\n");
+  }
+
+  CaptiveResult collectCase(const fs::path& caseDir, const fs::path& meshDir, const CaptiveCondition& c,
+                            double wall) const {
+    FoamForceHistory h;
+    try {
+      h = readFoamForces(caseDir);
+    } catch (const std::exception& e) {
+      fail(caseDir, std::string(e.what()) + "\n" + logTail(caseDir));
+    }
+    const double q = 0.5 * ref_.rho * c.speed * c.speed, L = ref_.length;
+    const auto conv = judgeFoamConvergence(h, options_.window, options_.forceBand, q * L * L, q * L * L * L);
+    if (!conv.finite) fail(caseDir, "diverged: non-finite forces\n" + logTail(caseDir));
+    CaptiveResult r;
+    r.condition = c;
+    r.loads = conv.mean;
+    for (int k = 0; k < 6; ++k) r.prime[k] = conv.mean[k] / (q * (k < 3 ? L * L : L * L * L));
+    r.panels = int(cellCount(meshDir));
+    r.wallTime = wall;
+    r.solver = "openfoam";
+    Vector6d bandPrime;
+    for (int k = 0; k < 6; ++k) bandPrime[k] = conv.band[k] / (q * (k < 3 ? L * L : L * L * L));
+    r.notes = fmt::format("{} cells, {} iterations, mean over the last {}; band (max-min) X' {:.2e} Y' {:.2e} Z' {:.2e} "
+                          "K' {:.2e} M' {:.2e} N' {:.2e}; {}",
+                          r.panels, conv.iterations, conv.window, bandPrime[0], bandPrime[1], bandPrime[2],
+                          bandPrime[3], bandPrime[4], bandPrime[5], conv.converged ? "converged" : "NOT converged");
+    if (const std::string d = runDiagnostics(caseDir); !d.empty()) r.notes += "; " + d;
+    // The box reaches 14 D to either side: a shorter arm puts its pivot inside the domain, where
+    // the still water's relative velocity reverses and the far field stops being an inflow.
+    if (c.armRadius > 0 && c.armRadius < 14 * frame_.diameter)
+      r.notes += fmt::format("; warning: arm radius {} m < box half-width {:.3g} m (pivot inside the domain)",
+                             c.armRadius, 14 * frame_.diameter);
+    if (!conv.converged) std::cerr << fmt::format("  warning: {}: forces not converged ({})\n", caseDir.string(), r.notes);
+    return r;
+  }
+
+  Vehicle vehicle_;
+  MeshOptions surface_;
+  OpenFoamOptions options_;
+  CaptiveReference ref_;
+  BodyFrame frame_;
+};
+
+}  // namespace
+
+std::unique_ptr<CaptiveSolver> makeOpenFoamCaptiveSolver(const Vehicle& vehicle, const MeshOptions& surface,
+                                                         const OpenFoamOptions& options,
+                                                         const CaptiveReference& reference) {
+  return std::make_unique<OpenFoamCaptiveSolver>(vehicle, surface, options, reference);
+}
+
+void writeFoamCampaignScripts(const OpenFoamOptions& options, const std::vector<CaptiveCondition>& matrix) {
+  std::string s = scriptPrologue("every mesh, then every run of this campaign, in order", options.processes);
+  std::set<std::string> meshes;
+  for (const auto& c : matrix)
+    if (meshes.insert(foamMeshName(c)).second)
+      s += "[ -f " + foamMeshName(c) + "/.manta_done ] || bash " + foamMeshName(c) + "/Allrun $NP || exit 1\n";
+  for (const auto& c : matrix)
+    s += "[ -f " + foamCaseName(c) + "/.manta_done ] || bash " + foamCaseName(c) +
+         "/Allrun $NP || echo \"manta: " + foamCaseName(c) + " failed\" >&2\n";
+  writeText(options.workDir / "Allrun", s);
+  std::string readme =
+      "OpenFOAM cases written by `manta captive --solver openfoam --prepare-only`.\n\n"
+      "Each mesh_* folder makes one grid (bash mesh_*/Allrun NP); each run folder copies its grid\n"
+      "and runs the solver (bash <run>/Allrun NP). On a cluster: one job per mesh, then one job per\n"
+      "run (an array job), each calling its folder's Allrun with the job's rank count. Here:\n"
+      "bash Allrun NP runs everything in order. Afterwards `manta captive ... --solver openfoam\n"
+      "--collect` reads the forces of the finished runs into the database.\n\nRuns:\n";
+  for (const auto& c : matrix) readme += "  " + foamCaseName(c) + "  (mesh " + foamMeshName(c) + ")\n";
+  writeText(options.workDir / "README", readme);
+}
+
+}  // namespace manta::cfd

@@ -1,0 +1,545 @@
+#!/usr/bin/env python3
+"""manta report renderer: figures (PNG + SVG) and one self-contained HTML file.
+
+Reads DIR/report.json, written by `manta report`, and the JSON/CSV outputs it names (coefficient
+set, stability indices, turning circles, zig-zag, captive-test table, fits). Writes:
+
+  DIR/figures/<name>.png, DIR/figures/<name>.svg   every figure
+  DIR/figures/manifest.json                          per figure: files, number of plotted points
+  DIR/report.html                                    the report, figures embedded (base64 PNG)
+
+Only the Python standard library and Debian's python3-matplotlib are used.
+"""
+import base64
+import csv
+import html
+import json
+import math
+import os
+import sys
+
+import matplotlib
+import numpy  # comes with python3-matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+plt.rcParams.update({"font.size": 10, "axes.grid": True, "grid.alpha": 0.3, "figure.dpi": 110,
+                     "savefig.bbox": "tight", "legend.fontsize": 9})
+
+DEG = 180 / math.pi
+
+
+def fail(msg):
+    sys.stderr.write("manta report: " + msg + "\n")
+    sys.exit(2)
+
+
+def read_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{path}: {e}")
+
+
+def read_csv(path):
+    try:
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"{path}: {e}")
+    if not rows:
+        fail(f"{path}: no rows")
+    return rows
+
+
+def column(rows, key):
+    return [float(r[key]) for r in rows]
+
+
+class Figures:
+    """Saves each figure as PNG and SVG and remembers how much data it shows."""
+
+    def __init__(self, folder):
+        self.folder = folder
+        os.makedirs(folder, exist_ok=True)
+        self.manifest = {}
+
+    def save(self, fig, name, caption):
+        points = 0
+        for ax in fig.axes:
+            for line in ax.get_lines():
+                points += len(line.get_xdata())
+            for coll in ax.collections:
+                offsets = coll.get_offsets()
+                points += len(offsets) if offsets is not None else 0
+        if points == 0:
+            fail(f"figure {name} has no data")
+        png = os.path.join(self.folder, name + ".png")
+        svg = os.path.join(self.folder, name + ".svg")
+        fig.savefig(png)
+        fig.savefig(svg)
+        plt.close(fig)
+        self.manifest[name] = {"png": os.path.basename(png), "svg": os.path.basename(svg), "points": points,
+                               "caption": caption}
+        return name
+
+    def img(self, name):
+        with open(os.path.join(self.folder, self.manifest[name]["png"]), "rb") as f:
+            data = base64.b64encode(f.read()).decode()
+        cap = html.escape(self.manifest[name]["caption"])
+        return (f'<figure><img alt="{cap}" src="data:image/png;base64,{data}">'
+                f"<figcaption>{cap}</figcaption></figure>")
+
+
+# ---- vehicle ---------------------------------------------------------------------------------
+
+def vehicle_figure(figs, cset):
+    """Three views from the hull strips (x, h, b) of the coefficient set, with origin, CG and CB."""
+    strips = cset.get("hull_crossflow", {}).get("strips", [])
+    if not strips:
+        return None
+    xs = [s["x"] for s in strips]
+    h = [s["h"] / 2 for s in strips]
+    b = [s["b"] / 2 for s in strips]
+    # close the outline at the nose and tail ends of the first and last strips
+    x0 = xs[0] - strips[0]["dx"] / 2
+    x1 = xs[-1] + strips[-1]["dx"] / 2
+    X = [x0] + xs + [x1]
+    H = [0] + h + [0]
+    B = [0] + b + [0]
+    mp = cset["mass_properties"]
+    cg, cb = mp["cg"], mp["cb"]
+    fig = plt.figure(figsize=(10, 3.8))
+    gs = fig.add_gridspec(2, 2, width_ratios=[4, 1], hspace=0.45)
+    side = fig.add_subplot(gs[0, 0])
+    plan = fig.add_subplot(gs[1, 0], sharex=side)
+    front = fig.add_subplot(gs[:, 1])
+    side.fill_between(X, [-v for v in H], H, color="#9db4c8", lw=0)
+    side.plot(X, H, "k-", lw=1, label="hull (cross-flow strips)")
+    side.plot(X, [-v for v in H], "k-", lw=1)
+    plan.fill_between(X, [-v for v in B], B, color="#9db4c8", lw=0)
+    plan.plot(X, B, "k-", lw=1)
+    plan.plot(X, [-v for v in B], "k-", lw=1)
+    for ax, k in ((side, 2), (plan, 1)):
+        ax.plot([0], [0], "k+", ms=12, mew=2, label="moment origin")
+        ax.plot([cg[0]], [cg[k]], "o", color="#c0392b", label="CG")
+        ax.plot([cb[0]], [cb[k]], "s", mfc="none", color="#1f618d", label="CB")
+        ax.set_aspect("equal")
+    side.invert_yaxis()  # z down
+    side.set_ylabel("z [m] (down)")
+    side.set_title("profile")
+    plan.set_ylabel("y [m] (starboard)")
+    plan.set_xlabel("x [m] (forward, from the moment origin)")
+    plan.set_title("plan")
+    side.legend(loc="lower left", bbox_to_anchor=(0, 1.15), ncol=4, fontsize=8)
+    r_h, r_b = max(H), max(B)
+    t = [2 * math.pi * i / 120 for i in range(121)]
+    front.plot([r_b * math.cos(a) for a in t], [r_h * math.sin(a) for a in t], "k-")
+    front.fill([r_b * math.cos(a) for a in t], [r_h * math.sin(a) for a in t], color="#9db4c8")
+    front.plot([cg[1]], [cg[2]], "o", color="#c0392b")
+    front.plot([cb[1]], [cb[2]], "s", mfc="none", color="#1f618d")
+    front.set_aspect("equal")
+    front.invert_yaxis()
+    front.set_xlabel("y [m]")
+    front.set_ylabel("z [m]")
+    front.set_title("front (largest section)")
+    return figs.save(fig, "vehicle", "Three views of the hull from the coefficient set's cross-flow strips "
+                                     "(appendages are not part of the strips), with the moment origin, CG and CB.")
+
+
+# ---- fits --------------------------------------------------------------------------------------
+
+TESTS = {  # test: (regressor symbol in the model strings, axis label, regressor from a CSV row, equations)
+    "drift": ("v'", "v' = −sin β", lambda r: -math.sin(float(r["drift_deg"]) / DEG), "YN"),
+    "incidence": ("w'", "w' = sin α", lambda r: math.sin(float(r["incidence_deg"]) / DEG), "ZM"),
+    "arm_yaw": ("r'", "r' = L/R", None, "YN"),
+    "arm_pitch": ("q'", "q' = L/R", None, "ZM"),
+    "rudder": ("dr", "δr [rad]", lambda r: float(r["rudder_deg"]) / DEG, "YN"),
+    "stern_planes": ("ds", "δs [rad]", lambda r: float(r["stern_planes_deg"]) / DEG, "ZM"),
+}
+
+
+def model_terms(model, coefs):
+    """(value, basis) pairs of a model string "Y' = Yv v' + Yv|v| v'|v'|"; basis: 1, 2 (x|x|), 3."""
+    rhs = model.split("=", 1)[1].split("(")[0]
+    terms = []
+    for t in rhs.split("+"):
+        name, basis = t.strip().split(" ", 1)
+        power = 2 if "|" in basis else 3 if ("^3" in basis or "³" in basis) else 1
+        terms.append((coefs[name]["value"], power, name))
+    return terms
+
+
+def evaluate(terms, x, only_linear=False):
+    y = 0.0
+    for value, power, _ in terms:
+        if power == 1:
+            y += value * x
+        elif not only_linear:
+            y += value * (x * abs(x) if power == 2 else x ** 3)
+    return y
+
+
+def fit_figures(figs, rows, fits, length):
+    by_model = {}
+    for f in fits:
+        by_model.setdefault(f["model"], {})[f["name"]] = f
+    names = []
+    for test, (sym, label, regressor, eqs) in TESTS.items():
+        data = [r for r in rows if r["test"] == test]
+        if len(data) < 2:
+            continue
+        if regressor is None:  # rotating arm: r' = q' = L/R, R = 0 is the straight tow
+            xs = [length / float(r["arm_radius_m"]) for r in data]
+        else:
+            xs = [regressor(r) for r in data]
+        fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+        shown = 0
+        for ax, eq in zip(axes, eqs):
+            ys = [float(r[eq + "p"]) for r in data]
+            ax.plot(xs, ys, "o", color="#1f618d", label="captive tests")
+            model = next((m for m in by_model if m.startswith(eq + "'") and f" {sym}" in m.split("=")[1]), None)
+            if model:
+                coefs = by_model[model]
+                terms = model_terms(model, coefs)
+                lo = min(min(xs), 0.0)
+                hi = max(max(xs), 0.0)
+                grid = [lo + (hi - lo) * i / 200 for i in range(201)]
+                first = coefs[terms[0][2]]
+                ax.plot(grid, [evaluate(terms, x) for x in grid], "-", color="#c0392b",
+                        label=f"fit, R² = {first['r_squared']:.5f}")
+                ax.plot(grid, [evaluate(terms, x, True) for x in grid], "--", color="#7f8c8d",
+                        label="linear part")
+                # linear range: where the nonlinear part is within 10 % of the linear part
+                lin = [x for x in grid if abs(evaluate(terms, x) - evaluate(terms, x, True))
+                       <= 0.1 * abs(evaluate(terms, x, True)) + 1e-15]
+                if lin:
+                    ax.axvspan(min(lin), max(lin), color="#f4d03f", alpha=0.25, label="linear range (±10 %)")
+                text = "\n".join(f"{n} = {coefs[n]['value']:.4g} ± {coefs[n]['stderr']:.1g}" for _, _, n in terms)
+                ax.text(0.02, 0.02, text, transform=ax.transAxes, fontsize=8, va="bottom",
+                        bbox=dict(fc="white", ec="#bbbbbb", alpha=0.9))
+            ax.set_xlabel(label)
+            ax.set_ylabel(f"{eq}' (prime)")
+            ax.set_title(f"{eq}' in the {test.replace('_', ' ')} test")
+            ax.legend(loc="upper right", fontsize=8)
+            shown += len(ys)
+        fig.tight_layout()
+        names.append(figs.save(fig, f"fit_{test}", f"{' and '.join(e + chr(39) for e in eqs)} against {label} "
+                                                    f"({test.replace('_', ' ')} test): captive tests, fitted curve "
+                                                    f"(Ceres), its linear part and the range where it is linear."))
+    return names
+
+
+# ---- maneuvers -----------------------------------------------------------------------------------
+
+def turn_figures(figs, turns, length, tag, title):
+    """Track with advance, transfer, tactical and steady diameters; time histories."""
+    if not turns:
+        return []
+    fig, ax = plt.subplots(figsize=(7.5, 7))
+    colours = ["#1f618d", "#c0392b", "#27ae60", "#8e44ad", "#d35400"]
+    for i, t in enumerate(turns):
+        rows, m = t["rows"], t["metrics"]
+        c = colours[i % len(colours)]
+        x, y = column(rows, "x0_m"), column(rows, "y0_m")
+        ax.plot(y, x, "-", color=c, lw=1.6,
+                label=f"{t['label']}: TD {m['tactical_diameter_over_L']:.2f} L, SD "
+                      f"{m['steady_turning_diameter_over_L']:.2f} L")
+        sgn = 1 if m.get("turn_direction") == "starboard" else -1
+        if i == 0:  # mark the metrics of the first turn
+            adv, tr, td = m["advance_m"], m["transfer_m"], m["tactical_diameter_m"]
+            ax.annotate("", xy=(0, adv), xytext=(0, 0), arrowprops=dict(arrowstyle="<->", color="k"))
+            ax.text(0.02 * length * -sgn, adv / 2, f"advance\n{adv:.1f} m", ha="right" if sgn > 0 else "left",
+                    fontsize=8)
+            ax.annotate("", xy=(sgn * tr, adv), xytext=(0, adv), arrowprops=dict(arrowstyle="<->", color="k"))
+            ax.text(sgn * tr / 2, adv * 1.03, f"transfer {tr:.1f} m", ha="center", fontsize=8)
+            ax.annotate("", xy=(sgn * td, 0.25 * adv), xytext=(0, 0.25 * adv),
+                        arrowprops=dict(arrowstyle="<->", color="#555555"))
+            ax.text(sgn * td / 2, 0.28 * adv, f"tactical diameter {td:.1f} m", ha="center", fontsize=8)
+            # steady circle: centre from a least-squares (Kasa) circle through the last 30 % of the
+            # track, diameter from the metrics (2 U_h / |dψ/dt|)
+            n = len(x)
+            P = numpy.array([(y[k], x[k]) for k in range(int(0.7 * n), n)])
+            A = numpy.c_[P[:, 0], P[:, 1], numpy.ones(len(P))]
+            a, bq, _ = numpy.linalg.lstsq(A, -(P[:, 0] ** 2 + P[:, 1] ** 2), rcond=None)[0]
+            cx, cy = -a / 2, -bq / 2
+            sd = m["steady_turning_diameter_m"]
+            circ = [2 * math.pi * k / 180 for k in range(181)]
+            ax.plot([cx + sd / 2 * math.cos(a) for a in circ], [cy + sd / 2 * math.sin(a) for a in circ], ":",
+                    color="#555555", lw=1, label=f"steady circle, diameter {sd:.1f} m")
+    ax.plot([0], [0], "k^", ms=8, label="execute (rudder put over)")
+    ax.set_xlabel("y0 [m] (starboard)")
+    ax.set_ylabel("x0 [m] (north, initial heading)")
+    ax.set_aspect("equal")
+    ax.set_title(title)
+    ax.legend(loc="lower left", bbox_to_anchor=(0, 1.06), fontsize=8)
+    track = figs.save(fig, f"{tag}_track", f"{title}: track of the body origin, with advance, transfer, tactical "
+                                           f"and steady turning diameters of the first turn marked.")
+    fig, axes = plt.subplots(3, 2, figsize=(10, 8), sharex=True)
+    series = [("U_m_s", "speed U [m/s]"), ("r_deg_s", "yaw rate r [°/s]"), ("beta_deg", "drift β [°]"),
+              ("phi_deg", "heel φ [°]"), ("z0_m", "depth change z0 [m]"), ("theta_deg", "pitch θ [°]")]
+    for ax, (key, label) in zip(axes.flat, series):
+        for i, t in enumerate(turns):
+            ax.plot(column(t["rows"], "t_s"), column(t["rows"], key), color=colours[i % len(colours)],
+                    label=t["label"])
+        ax.set_ylabel(label)
+        if key == "z0_m":
+            ax.invert_yaxis()
+    for ax in axes[-1]:
+        ax.set_xlabel("time after execute [s]")
+    axes[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    hist = figs.save(fig, f"{tag}_histories", f"{title}: time histories of speed, yaw rate, drift, heel, depth "
+                                              f"and pitch.")
+    return [track, hist]
+
+
+def zigzag_figure(figs, z):
+    if not z:
+        return None
+    rows, m = z["rows"], z["metrics"]
+    t = column(rows, "t_s")
+    fig, ax = plt.subplots(figsize=(10, 3.8))
+    ax.plot(t, column(rows, "psi_deg"), color="#1f618d", label="heading ψ [°]")
+    ax.plot(t, column(rows, "dr_deg"), color="#c0392b", label="rudder δr [°]")
+    # The overshoots are the heading extremes after each rudder reversal (the metrics give their
+    # angles; the peaks are found in the sampled heading).
+    psi = column(rows, "psi_deg")
+    peaks = [k for k in range(1, len(psi) - 1) if (psi[k] - psi[k - 1]) * (psi[k + 1] - psi[k]) < 0]
+    for k, (angle, p) in enumerate(zip(m.get("overshoot_angles_deg", []), peaks)):
+        ax.plot([t[p]], [psi[p]], "v" if psi[p] > 0 else "^", color="k", ms=7)
+        ax.annotate(f"overshoot {k + 1}: {angle:.1f}°", (t[p], psi[p]), textcoords="offset points",
+                    xytext=(6, 8 if psi[p] > 0 else -14), fontsize=8)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("angle [°]")
+    ax.set_title(z["label"])
+    ax.legend(loc="lower right")
+    return figs.save(fig, "zigzag", f"{z['label']}: heading and rudder, overshoots marked.")
+
+
+def eigen_figure(figs, stab):
+    eig = stab.get("linearised_6dof", {}).get("eigenvalues", [])
+    if not eig:
+        return None
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for e in eig:
+        re, im = e["lambda_prime"]
+        hor = e.get("horizontal_share", 0) > 0.5
+        ax.plot([re], [im], "o" if hor else "s", color="#c0392b" if re > 0 else "#1f618d", ms=7, mfc="none")
+    ax.plot([], [], "o", color="k", mfc="none", label="horizontal-plane mode")
+    ax.plot([], [], "s", color="k", mfc="none", label="vertical-plane mode")
+    ax.plot([], [], "-", color="#c0392b", label="unstable (Re > 0)")
+    ax.axvline(0, color="k", lw=1)
+    ax.set_xlabel("Re λ′ (λ L/U)")
+    ax.set_ylabel("Im λ′")
+    ax.set_title("eigenvalues of the linearised 6-DoF model")
+    ax.legend(fontsize=8)
+    return figs.save(fig, "eigenvalues", "Eigenvalues of the linearised six-degree-of-freedom model "
+                                         "(prime time L/U); a root right of the axis grows.")
+
+
+# ---- HTML ---------------------------------------------------------------------------------------
+
+CSS = """body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222;line-height:1.4}
+h1{border-bottom:2px solid #1f618d}h2{color:#1f618d;margin-top:1.8em}table{border-collapse:collapse;margin:1em 0}
+td,th{border:1px solid #ccc;padding:3px 8px;text-align:right;font-size:0.9em}th{background:#eef3f7}
+td.l,th.l{text-align:left}figure{margin:1em 0}img{max-width:100%}figcaption{font-size:0.9em;color:#555}
+.bad{color:#c0392b;font-weight:bold}.good{color:#1e8449;font-weight:bold}.note{font-size:0.9em;color:#555}"""
+
+
+def table(headers, rows, left=1):
+    out = ["<table><tr>" + "".join(f'<th class="{"l" if i < left else ""}">{html.escape(h)}</th>'
+                                   for i, h in enumerate(headers)) + "</tr>"]
+    for r in rows:
+        out.append("<tr>" + "".join(f'<td class="{"l" if i < left else ""}">{c}</td>' for i, c in enumerate(r))
+                   + "</tr>")
+    return "\n".join(out) + "</table>"
+
+
+def fmt(v, digits=4):
+    if v is None:
+        return "–"
+    if isinstance(v, str):
+        return html.escape(v)
+    return f"{v:.{digits}g}"
+
+
+def margin_figure(figs, stab):
+    """G_h and G_v against the stability boundary; the speed against the vertical critical speed."""
+    h, v = stab["horizontal"], stab["vertical"]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 2.8), gridspec_kw={"width_ratios": [3, 2]})
+    names, values = ["G_h (horizontal)", "G_v (vertical)"], [h["G_h"], v["G_v"]]
+    colours = ["#1e8449" if g > 0 else "#c0392b" for g in values]
+    a.barh(names, values, color=colours)
+    a.axvline(0, color="k", lw=1.5)
+    span = max(1.0, max(abs(g) for g in values) * 1.25)
+    a.set_xlim(-span, span)
+    for k, g in enumerate(values):
+        a.text(g, k, f" {g:+.3f} ", va="center", ha="right" if g >= 0 else "left", fontsize=9, color="white",
+               fontweight="bold")
+    a.text(0.03 * span, -0.62, "stable →", fontsize=8, color="#1e8449", va="center")
+    a.text(-0.03 * span, -0.62, "← unstable", fontsize=8, color="#c0392b", ha="right", va="center")
+    a.set_ylim(-0.85, 1.5)
+    a.set_xlabel("stability index G [-] (boundary G = 0)")
+    a.set_title("stability indices and their margin")
+    cs, U = v.get("critical_speed_m_s"), v.get("speed_m_s")
+    if cs and U:
+        b.barh(["speed of the analysis", "vertical critical speed"], [U, cs], color=["#1f618d", "#7f8c8d"])
+        b.axvline(cs, color="#7f8c8d", ls="--", lw=1)
+        b.set_xlabel("speed [m/s]")
+        b.set_title(f"vertical: margin {cs - U:+.2f} m/s")
+    else:
+        b.plot([0], [0])
+        b.set_title("no vertical critical speed")
+    fig.tight_layout()
+    return figs.save(fig, "stability_margins", "Stability indices against the boundary G = 0, and the approach "
+                                               "speed against the vertical critical speed.")
+
+
+def stability_section(stab, figs):
+    h, v = stab["horizontal"], stab["vertical"]
+    gh, gv = h["G_h"], v["G_v"]
+    def verdict(g):
+        return '<span class="good">stable</span>' if g > 0 else '<span class="bad">unstable</span>'
+    rows = [
+        ["G_h (horizontal, straight-line stability)", fmt(gh), verdict(gh),
+         f"{gh:+.3f} from the boundary G_h = 0"],
+        ["G_v (vertical, at this speed)", fmt(gv), verdict(gv), f"{gv:+.3f} from the boundary G_v = 0"],
+    ]
+    s = ["<h2 id='stability'>Stability</h2>",
+         "<p>G is the stability index of the linear sway–yaw (horizontal) or heave–pitch (vertical) equations: "
+         "positive means a small disturbance dies out and the boat holds a straight course (or depth) with the "
+         "controls fixed; negative means it diverges into a turn (or a depth excursion) and must be steered. "
+         "In the horizontal plane G_h = 1 − l′v/l′r: the sway lever l′v = N′v/Y′v says where the "
+         "destabilising side force of a drift acts, the yaw lever l′r = (N′r − m′x′G)/(Y′r − m′) where the "
+         "damping of a yaw rate acts; the boat is stable when the damping acts farther aft. G is therefore "
+         "the margin itself: the farther above 0, the more stable.</p>",
+         table(["index", "value", "verdict", "margin"], rows), figs.img(margin_figure(figs, stab))]
+    rows = [["sway lever l′v = N′v/Y′v", fmt(h.get("lever_sway_lv_prime"))],
+            ["yaw lever l′r = (N′r − m′x′G)/(Y′r − m′)", fmt(h.get("lever_yaw_lr_prime"))],
+            ["sway neutral point, aft of the nose [m]", fmt(h.get("sway_neutral_point_aft_of_nose_m"))],
+            ["heave lever l′w", fmt(v.get("lever_heave_lw_prime"))],
+            ["pitch lever l′q", fmt(v.get("lever_pitch_lq_prime"))],
+            ["heave neutral point, aft of the nose [m]", fmt(v.get("heave_neutral_point_aft_of_nose_m"))],
+            ["vertical critical speed [m/s]", fmt(v.get("critical_speed_m_s"))],
+            ["stern-plane reversal speed [m/s]", fmt(v.get("stern_plane_reversal_speed_m_s"))],
+            ["speed of this analysis [m/s]", fmt(v.get("speed_m_s"))]]
+    s.append(table(["quantity", "value"], rows))
+    cs = v.get("critical_speed_m_s")
+    if cs:
+        s.append(f"<p>Below the critical speed {cs:.3g} m/s the hydrostatic righting moment keeps the vertical "
+                 f"motion stable; above it the hydrodynamic moment wins. At {v['speed_m_s']:.3g} m/s the margin is "
+                 f"{cs - v['speed_m_s']:+.3g} m/s.</p>")
+    roots = ", ".join(f"{r[0]:+.4f}{r[1]:+.4f}i" for r in h.get("roots_prime", []))
+    s.append(f"<p>Horizontal roots (prime): {roots}. Vertical roots: "
+             + ", ".join(f"{r[0]:+.4f}{r[1]:+.4f}i" for r in v.get("roots_prime", [])) + ".</p>")
+    e = eigen_figure(figs, stab)
+    if e:
+        s.append(figs.img(e))
+    return "\n".join(s)
+
+
+def coefficient_section(cset, ref, fits):
+    stderr = {f["name"]: f for f in fits}
+    rows = []
+    for key, c in sorted(cset["coefficients"].items()):
+        r = ref["coefficients"].get(key) if ref else None
+        rv = r["value"] if r else None
+        diff = f"{100 * (c['value'] - rv) / abs(rv):+.1f} %" if rv else "–"
+        se = stderr[key]["stderr"] if key in stderr else c.get("stderr")
+        rows.append([html.escape(key), fmt(c["value"]), fmt(se, 2), fmt(rv), diff,
+                     html.escape(c.get("source", ""))[:140]])
+    return table(["coefficient", "value", "std. error", "reference", "difference", "source"], rows, left=1)
+
+
+def main():
+    if len(sys.argv) != 2:
+        fail("usage: render.py DIR (with DIR/report.json from manta report)")
+    folder = sys.argv[1]
+    rep = read_json(os.path.join(folder, "report.json"))
+    path = lambda p: p if os.path.isabs(p) else os.path.join(folder, p)  # noqa: E731
+    cset = read_json(path(rep["set"]))
+    ref = read_json(path(rep["reference_set"])) if rep.get("reference_set") else None
+    stab = read_json(path(rep["stability"]))
+    figs = Figures(os.path.join(folder, "figures"))
+    L = cset["reference"]["length"]
+
+    def load_turn(t):
+        return {"label": t["label"], "rows": read_csv(path(t["dir"]) + "/turning_circle.csv"),
+                "metrics": read_json(path(t["dir"]) + "/turning_circle.json")["metrics"]}
+
+    turns = [load_turn(t) for t in rep.get("turns", [])]
+    compare = [load_turn(t) for t in rep.get("compare", [])]
+    zig = None
+    if rep.get("zigzag"):
+        z = rep["zigzag"]
+        zig = {"label": z["label"], "rows": read_csv(path(z["dir"]) + "/zigzag.csv"),
+               "metrics": read_json(path(z["dir"]) + "/zigzag.json")["metrics"]}
+    fits = read_json(path(rep["fits"]))["coefficients"] if rep.get("fits") else []
+    captive = read_csv(path(rep["captive"])) if rep.get("captive") else []
+
+    v = cset["vehicle"]
+    mp = cset["mass_properties"]
+    out = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(rep['title'])}</title>"
+           f"<style>{CSS}</style></head><body>", f"<h1>{html.escape(rep['title'])}</h1>",
+           f"<p class='note'>manta report of {html.escape(rep['input'])}; coefficient set "
+           f"{html.escape(rep['set'])}. Prime system: L = {L} m ({cset['reference']['length_name']}), origin "
+           f"{cset['reference']['origin_aft_of_nose']} m aft of the nose, ρ = {cset['reference']['rho']} kg/m³.</p>",
+           "<h2>Vehicle</h2>"]
+    vf = vehicle_figure(figs, cset)
+    if vf:
+        out.append(figs.img(vf))
+    inertia = mp["inertia"]
+    out.append(table(["particular", "value"], [
+        ["name", html.escape(v.get("name", ""))], ["configuration", html.escape(v.get("configuration", ""))],
+        ["reference length L [m]", fmt(L)], ["mass [kg]", fmt(mp["mass"])], ["buoyancy [N]", fmt(mp["buoyancy"])],
+        ["CG (x, y, z) from the origin [m]", ", ".join(fmt(c) for c in mp["cg"])],
+        ["CB (x, y, z) from the origin [m]", ", ".join(fmt(c) for c in mp["cb"])],
+        ["Ixx, Iyy, Izz [kg m²]", ", ".join(fmt(inertia[k]) for k in ("Ixx", "Iyy", "Izz"))],
+        ["reference speed [m/s]", fmt(cset["reference"].get("speed"))]]))
+    est = cset.get("estimates", [])
+    if est:
+        out.append("<p><b>Estimates</b> (values not measured or computed for this vehicle; see the set's notes): "
+                   + ", ".join(html.escape(e if isinstance(e, str) else e.get("key", str(e))) for e in est) + ".</p>")
+    out.append(stability_section(stab, figs))
+    out.append("<h2>Turning circles</h2>")
+    for name in turn_figures(figs, turns, L, "turn", "Turning circles at several rudder angles"):
+        out.append(figs.img(name))
+    if turns:
+        keys = [("advance_over_L", "advance / L"), ("transfer_over_L", "transfer / L"),
+                ("tactical_diameter_over_L", "tactical diameter / L"),
+                ("steady_turning_diameter_over_L", "steady diameter / L"), ("speed_ratio", "speed ratio"),
+                ("drift_angle_deg", "drift [°]"), ("steady_heel_deg", "steady heel [°]"),
+                ("max_heel_deg", "max heel [°]")]
+        out.append(table(["turn"] + [k[1] for k in keys],
+                         [[html.escape(t["label"])] + [fmt(t["metrics"].get(k[0])) for k in keys] for t in turns]))
+    if compare:
+        out.append("<h2>Coefficient sets compared</h2>")
+        for name in turn_figures(figs, compare, L, "compare", "Turning circles of different coefficient sets"):
+            out.append(figs.img(name))
+    if zig:
+        out.append("<h2>Zig-zag</h2>")
+        out.append(figs.img(zigzag_figure(figs, zig)))
+    out.append("<h2>Coefficients</h2>")
+    if ref:
+        out.append(f"<p>Reference: {html.escape(rep['reference_set'])}, moved to this set's length and origin. "
+                   "Difference = (value − reference) / |reference|.</p>")
+    out.append(coefficient_section(cset, ref, fits))
+    if captive and fits:
+        out.append("<h2>Fits</h2>")
+        for name in fit_figures(figs, captive, fits, L):
+            out.append(figs.img(name))
+    out.append("</body></html>")
+    with open(os.path.join(folder, "report.html.tmp"), "w") as f:
+        f.write("\n".join(out))
+    os.replace(os.path.join(folder, "report.html.tmp"), os.path.join(folder, "report.html"))
+    with open(os.path.join(folder, "figures", "manifest.json"), "w") as f:
+        json.dump(figs.manifest, f, indent=2)
+    print(f"report: {os.path.join(folder, 'report.html')} ({len(figs.manifest)} figures in "
+          f"{os.path.join(folder, 'figures')})")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,252 @@
+// The OpenFOAM back end: force-file parsing and convergence (always), and where OpenFOAM is
+// installed (scripts/setup.sh installs it) the whole chain on cases small enough for CI: a
+// sphere at Re = 100, the body-free rotating frame of the arm, and failed runs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "manta/cfd/openfoam.hpp"
+#include "manta/cfd/vehicle_file.hpp"
+#include "manta/coefficients/database.hpp"
+#include "test_support.hpp"
+
+using namespace manta::cfd;
+namespace fs = std::filesystem;
+
+namespace {
+bool haveOpenFoam() { return std::system("command -v simpleFoam > /dev/null 2>&1 && command -v snappyHexMesh > /dev/null 2>&1") == 0; }
+
+void write(const fs::path& f, const std::string& text) {
+  fs::create_directories(f.parent_path());
+  std::ofstream(f) << text;
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::path(testing::TempDir()) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A v1912 force.dat / moment.dat pair with the given rows (time, total, pressure, viscous).
+void writeV1912(const fs::path& dir, const std::string& suffix, int from, int to, double fx) {
+  std::string f = "# Force\n# CofR : (0 0 0)\n# Time  total_x total_y total_z  pressure_x ...\n";
+  std::string m = "# Moment\n# CofR : (0 0 0)\n# Time  total_x total_y total_z\n";
+  for (int i = from; i <= to; ++i) {
+    f += std::to_string(i) + "\t(" + std::to_string(fx + i) + " 2 3)\t(9 9 9)\t(8 8 8)\n";
+    m += std::to_string(i) + "\t(4 5 " + std::to_string(6 + i) + ")\t(9 9 9)\t(8 8 8)\n";
+  }
+  write(dir / ("force" + suffix + ".dat"), f);
+  write(dir / ("moment" + suffix + ".dat"), m);
+}
+}  // namespace
+
+// v1912 layout with a restart (a second start-time folder) and a rerun written to force_0.dat:
+// totals are read, the newest file of a folder wins and later restarts override.
+TEST(OpenFoamForces, ReadsV1912FilesRestartsAndSuffixedReruns) {
+  const fs::path c = freshDir("foam_forces_v1912");
+  writeV1912(c / "postProcessing/forces/0", "", 1, 10, 100);
+  writeV1912(c / "postProcessing/forces/0", "_0", 1, 8, 200);  // rerun from 0, newest
+  writeV1912(c / "postProcessing/forces/8", "", 9, 12, 300);   // restart at 8
+  const auto h = readFoamForces(c);
+  ASSERT_EQ(h.time.size(), 12u);
+  EXPECT_DOUBLE_EQ(h.loads[0][0], 201);    // from force_0.dat
+  EXPECT_DOUBLE_EQ(h.loads[8][0], 309);    // the restart overrides
+  EXPECT_DOUBLE_EQ(h.loads[11][5], 6 + 12);
+  EXPECT_DOUBLE_EQ(h.loads[3][1], 2);
+  EXPECT_DOUBLE_EQ(h.loads[3][4], 5);
+}
+
+// The Foundation layout: one forces.dat with (pressure viscous [porous]) groups, summed.
+TEST(OpenFoamForces, ReadsFoundationLayout) {
+  const fs::path c = freshDir("foam_forces_foundation");
+  write(c / "postProcessing/forces/0/forces.dat",
+        "# Time forces(pressure viscous porous) moment(pressure viscous porous)\n"
+        "1\t((1 2 3) (0.1 0.2 0.3) (0 0 0)) ((4 5 6) (0.4 0.5 0.6) (0 0 0))\n");
+  const auto h = readFoamForces(c);
+  ASSERT_EQ(h.loads.size(), 1u);
+  EXPECT_DOUBLE_EQ(h.loads[0][0], 1.1);
+  EXPECT_DOUBLE_EQ(h.loads[0][5], 6.6);
+}
+
+TEST(OpenFoamForces, MissingOutputNamesTheFolder) {
+  const fs::path c = freshDir("foam_forces_missing");
+  try {
+    readFoamForces(c);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("postProcessing/forces"), std::string::npos);
+  }
+}
+
+// Convergence: the mean and band over the trailing window; an oscillation larger than the
+// tolerance or a NaN is not converged.
+TEST(OpenFoamForces, ConvergenceOverTheTrailingWindow) {
+  FoamForceHistory h;
+  for (int i = 0; i < 400; ++i) {
+    Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Constant(50.0);
+    x[0] = -100 + 50 * std::exp(-i / 20.0) + 0.1 * std::sin(i);  // settles to −100 ± 0.1
+    h.time.push_back(i + 1);
+    h.loads.push_back(x);
+  }
+  auto c = judgeFoamConvergence(h, 100, 0.01, 1000, 1000);
+  EXPECT_TRUE(c.converged);
+  EXPECT_NEAR(c.mean[0], -100, 0.02);
+  EXPECT_NEAR(c.band[0], 0.2, 0.01);
+  c = judgeFoamConvergence(h, 100, 0.001, 1000, 1000);  // 0.2 > 0.1 % of 100
+  EXPECT_FALSE(c.converged);
+  h.loads.back()[2] = std::nan("");
+  c = judgeFoamConvergence(h, 100, 0.01, 1000, 1000);
+  EXPECT_FALSE(c.finite);
+  EXPECT_FALSE(c.converged);
+}
+
+TEST(OpenFoamOptions, BadOptionsNameTheField) {
+  OpenFoamOptions o;
+  o.processes = 0;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("openfoam.processes"), std::string::npos);
+  }
+  EXPECT_THROW(foamMeshPreset("huge"), std::invalid_argument);
+}
+
+// Still water seen from the arm's frame: −V_B − Ω×r, so at the body origin the water comes at
+// −U along x, and on the pivot (r = R₀ towards the centre of the turn) it is at rest.
+TEST(OpenFoamRotatingFrame, RelativeVelocityOfStillWater) {
+  CaptiveCondition arm{"arm_yaw", 3.0};
+  arm.armRadius = 10;
+  EXPECT_TRUE(armRelativeVelocity(arm, Eigen::Vector3d::Zero()).isApprox(Eigen::Vector3d(-3, 0, 0)));
+  EXPECT_LT(armRelativeVelocity(arm, Eigen::Vector3d(0, 10, 0)).norm(), 1e-12);  // the pivot, to starboard
+  CaptiveCondition pitch{"arm_pitch", 3.0};
+  pitch.armRadius = 12;
+  EXPECT_LT(armRelativeVelocity(pitch, Eigen::Vector3d(0, 0, -12)).norm(), 1e-12);  // above, for q > 0
+}
+
+// The body-free rotating frame: with the seed's uniform source −Ω×(Ω×R₀) the water stays at
+// the analytic relative velocity; without it the field is pushed away from it (the check fails
+// as it should when the source is missing or has the wrong sign).
+TEST(OpenFoamRotatingFrame, SourceKeepsStillWaterStill) {
+  if (!haveOpenFoam()) GTEST_SKIP() << "OpenFOAM not installed";
+  CaptiveCondition arm{"arm_yaw", 3.0};
+  arm.armRadius = 10;  // r' = 0.43 for SUBOFF: Ω = 0.3 rad/s
+  double err[2];
+  for (int withSource = 1; withSource >= 0; --withSource) {
+    const fs::path d = freshDir(withSource ? "foam_srf_with" : "foam_srf_without");
+    writeRotatingFrameCheckCase(d, arm, 8.0, 12, 150, withSource);
+    ASSERT_EQ(std::system(("cd " + d.string() + " && bash Allrun > log.Allrun 2>&1").c_str()), 0)
+        << "see " << d << "/log.Allrun";
+    const auto U = readFoamVectorField(d / "150" / "Urel");
+    const auto C = readFoamVectorField(d / "150" / "C");
+    ASSERT_EQ(U.size(), C.size());
+    ASSERT_EQ(U.size(), 12u * 12u * 12u);
+    // Compared away from the far-field faces: the outflow faces are zero-gradient (as in the
+    // vehicle runs, 11 L behind the tail), which the linear analytic field does not satisfy.
+    double e = 0;
+    for (std::size_t i = 0; i < U.size(); ++i)
+      if (C[i].cwiseAbs().maxCoeff() < 4.0 - 2 * 8.0 / 12)
+        e = std::max(e, (U[i] - armRelativeVelocity(arm, C[i])).norm());
+    err[withSource] = e / arm.speed;
+  }
+  EXPECT_LT(err[1], 5e-3) << "with the source, max |Urel − (−V_B − Ω×r)| / U";
+  EXPECT_GT(err[0], 10 * err[1]) << "without the source the field must move";
+  RecordProperty("max_error_with_source", std::to_string(err[1]));
+  RecordProperty("max_error_without_source", std::to_string(err[0]));
+}
+
+// The whole chain on a sphere at Re = 100 (laminar, steady): vehicle file → STL → blockMesh,
+// pre-refinement, snappyHexMesh with layers → simpleFoam → force.dat → C_D → database row,
+// served from the database on the second call. C_D = 1.09 at Re = 100 (Clift, Grace & Weber
+// 1978, Bubbles, Drops and Particles, Table 5.2 correlation; Johnson & Patel 1999 compute 1.08).
+TEST(OpenFoamChain, SphereDragAtReynolds100) {
+  if (!haveOpenFoam()) GTEST_SKIP() << "OpenFOAM not installed";
+  const auto vf = readVehicleFile(manta::test::sourcePath("data/geometry/sphere_re100.toml"));
+  const fs::path work = freshDir("foam_sphere");
+  OpenFoamOptions o;
+  o.mesh = foamMeshPreset("coarse");
+  o.turbulent = false;
+  o.iterations = 300;
+  o.window = 50;
+  o.workDir = work / "cases";
+  auto solver = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 6000), o, vf.reference);
+  manta::coefficients::Database db((work / "manta.db").string());
+  const CaptiveStore store{&db, db.campaign("sphere", "hash", "openfoam", "coarse laminar")};
+  const std::vector<CaptiveCondition> m = {{"straight", 1.0}};
+  std::vector<CaptiveRunFailure> failures;
+  const auto r = runMatrix(*solver, m, vf.reference, "", store, nullptr, &failures);
+  ASSERT_TRUE(failures.empty()) << failures.front().what();
+  ASSERT_EQ(r.size(), 1u);
+  const double D = 1.0, q = 0.5 * vf.reference.rho * 1.0 * 1.0;
+  const double CD = -r[0].loads[0] / (q * M_PI * D * D / 4);
+  EXPECT_NEAR(CD, 1.09, 0.05 * 1.09);
+  EXPECT_NEAR(r[0].prime[0], r[0].loads[0] / q, 1e-12);      // X' = X / (½ρU²L²), L = D = 1
+  EXPECT_LT(std::abs(r[0].loads[1]), 0.005 * std::abs(r[0].loads[0]));  // axisymmetric: no side force
+  EXPECT_GT(r[0].panels, 10000);  // cells of the mesh
+  EXPECT_NE(r[0].notes.find("converged"), std::string::npos);
+  RecordProperty("sphere_CD", std::to_string(CD));
+  // The database row, and a second batch served from it without running OpenFOAM.
+  const auto rows = db.runs(store.campaign);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_DOUBLE_EQ(rows[0].loads[0], r[0].loads[0]);
+  int served = 0;
+  runMatrix(*solver, m, vf.reference, "", store, &served);
+  EXPECT_EQ(served, 1);
+}
+
+// A failing run is recorded with its log tail and does not stop the batch; the failing case is
+// named. Collect mode reads finished cases and reports unfinished ones as pending.
+TEST(OpenFoamChain, FailedRunIsRecordedAndTheOthersGoOn) {
+  if (!haveOpenFoam()) GTEST_SKIP() << "OpenFOAM not installed";
+  const auto vf = readVehicleFile(manta::test::sourcePath("data/geometry/sphere_re100.toml"));
+  const fs::path work = freshDir("foam_failure");
+  OpenFoamOptions o;
+  o.turbulent = false;
+  o.iterations = 40;
+  o.window = 10;
+  o.workDir = work / "cases";
+  const std::vector<CaptiveCondition> m = {{"straight", 0.5}, {"straight", 1.0}};
+  // Prepare only: both cases written, nothing run.
+  o.mode = OpenFoamOptions::Mode::Prepare;
+  auto prep = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 2000), o, vf.reference);
+  std::vector<CaptiveRunFailure> failures;
+  EXPECT_TRUE(runMatrix(*prep, m, vf.reference, "", {}, nullptr, &failures).empty());
+  ASSERT_EQ(failures.size(), 2u);
+  EXPECT_TRUE(failures[0].pending);
+  for (const auto& c : m) EXPECT_TRUE(fs::exists(o.workDir / foamCaseName(c) / "Allrun"));
+  // Break the first case's solver settings: simpleFoam fails on an unknown scheme.
+  const fs::path broken = o.workDir / foamCaseName(m[0]) / "system" / "fvSchemes";
+  std::ifstream in(broken);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("linearUpwind"), 12, "noSuchScheme");
+  write(broken, text);
+  o.mode = OpenFoamOptions::Mode::Run;
+  auto solver = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 2000), o, vf.reference);
+  manta::coefficients::Database db((work / "manta.db").string());
+  const CaptiveStore store{&db, db.campaign("sphere", "hash", "openfoam", "coarse laminar")};
+  failures.clear();
+  const auto r = runMatrix(*solver, m, vf.reference, "", store, nullptr, &failures);
+  ASSERT_EQ(r.size(), 1u);  // the second run went on
+  EXPECT_DOUBLE_EQ(r[0].condition.speed, 1.0);
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_FALSE(failures[0].pending);
+  const std::string why = failures[0].what();
+  EXPECT_NE(why.find(foamCaseName(m[0])), std::string::npos) << why;
+  EXPECT_NE(why.find("log.simpleFoam"), std::string::npos) << why;
+  EXPECT_NE(why.find("noSuchScheme"), std::string::npos) << why;  // the log tail says why
+  ASSERT_EQ(db.failures(store.campaign).size(), 1u);
+  EXPECT_EQ(db.runs(store.campaign).size(), 1u);  // nothing lost, no failed row stored as a result
+  // Collect: the finished case is read, the failed one has no .manta_done and is pending.
+  o.mode = OpenFoamOptions::Mode::Collect;
+  auto collect = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 2000), o, vf.reference);
+  failures.clear();
+  const auto c = runMatrix(*collect, m, vf.reference, "", {}, nullptr, &failures);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_DOUBLE_EQ(c[0].loads[0], r[0].loads[0]);
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_TRUE(failures[0].pending);
+}
