@@ -242,6 +242,7 @@ static manta::coefficients::CoefficientSet panelSet(const std::string& vehicleFi
   co::CoefficientSet set = co::assembleSet(base, fitted, P, fmt::format("manta panel solver ({} panels)", panels));
   set.configuration = vf.vehicle.name + ": hydrodynamic coefficients from the manta panel solver, mass " +
                       "properties, propulsion and control limits from " + vf.simulation.baseSet.filename().string();
+  set.vehicleName = vf.vehicle.name + " (manta panel solver)";
   return set;
 }
 
@@ -664,6 +665,10 @@ int main(int argc, char** argv) {
         captive = (data / "pipeline" / "captive.csv").string();
         fits = (data / "pipeline" / "coefficients.json").string();
         if (reference.empty() && !vf.simulation.referenceSet.empty()) reference = vf.simulation.referenceSet.string();
+        // The three views of the geometry itself (appendages included), embedded as SVG.
+        const auto mesh = manta::cfd::buildMesh(vf.vehicle, manta::cfd::MeshOptions::forPanelCount(vf.vehicle, 4000));
+        co::writeFileAtomic(data / "three_view.svg", manta::cfd::threeViewSvg(mesh, vf.vehicle.name));
+        manifest["three_view_svg"] = fs::absolute(data / "three_view.svg").string();
         manifest["title"] = vf.vehicle.name + ": coefficients, stability and maneuvers";
       }
       const co::CoefficientSet set = co::readCoefficientSet(setFile);

@@ -129,10 +129,10 @@ def vehicle_figure(figs, cset):
         ax.set_aspect("equal")
     side.invert_yaxis()  # z down
     side.set_ylabel("z [m] (down)")
-    side.set_title("profile")
+    side.set_title("profile", loc="right")
     plan.set_ylabel("y [m] (starboard)")
     plan.set_xlabel("x [m] (forward, from the moment origin)")
-    plan.set_title("plan")
+    plan.set_title("plan", loc="right")
     side.legend(loc="lower left", bbox_to_anchor=(0, 1.15), ncol=4, fontsize=8)
     r_h, r_b = max(H), max(B)
     t = [2 * math.pi * i / 120 for i in range(121)]
@@ -370,7 +370,7 @@ def margin_figure(figs, stab):
     """G_h and G_v against the stability boundary; the speed against the vertical critical speed."""
     h, v = stab["horizontal"], stab["vertical"]
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 2.8), gridspec_kw={"width_ratios": [3, 2]})
-    names, values = ["G_h (horizontal)", "G_v (vertical)"], [h["G_h"], v["G_v"]]
+    names, values = ["G_h (horizontal)", "G_v (vertical, no BG)"], [h["G_h"], v["G_v"]]
     colours = ["#1e8449" if g > 0 else "#c0392b" for g in values]
     a.barh(names, values, color=colours)
     a.axvline(0, color="k", lw=1.5)
@@ -406,12 +406,20 @@ def stability_section(stab, figs):
     rows = [
         ["G_h (horizontal, straight-line stability)", fmt(gh), verdict(gh),
          f"{gh:+.3f} from the boundary G_h = 0"],
-        ["G_v (vertical, at this speed)", fmt(gv), verdict(gv), f"{gv:+.3f} from the boundary G_v = 0"],
+        ["G_v (vertical, hydrodynamic terms only: no BG)", fmt(gv), verdict(gv),
+         f"{gv:+.3f} from the boundary G_v = 0"],
     ]
+    cs = v.get("critical_speed_m_s")
+    if "stable_at_speed" in v:
+        rows.append([f"vertical motion with the hydrostatic moment (BG) at {v['speed_m_s']:.3g} m/s", "",
+                     verdict(1 if v["stable_at_speed"] else -1),
+                     f"{cs - v['speed_m_s']:+.3g} m/s from the critical speed {cs:.3g} m/s" if cs else "–"])
     s = ["<h2 id='stability'>Stability</h2>",
          "<p>G is the stability index of the linear sway–yaw (horizontal) or heave–pitch (vertical) equations: "
          "positive means a small disturbance dies out and the boat holds a straight course (or depth) with the "
          "controls fixed; negative means it diverges into a turn (or a depth excursion) and must be steered. "
+         "G_v leaves out the hydrostatic righting moment of BG, which stabilises the vertical motion below "
+         "the critical speed. "
          "In the horizontal plane G_h = 1 − l′v/l′r: the sway lever l′v = N′v/Y′v says where the "
          "destabilising side force of a drift acts, the yaw lever l′r = (N′r − m′x′G)/(Y′r − m′) where the "
          "damping of a yaw rate acts; the boat is stable when the damping acts farther aft. G is therefore "
@@ -488,6 +496,12 @@ def main():
            f"{html.escape(rep['set'])}. Prime system: L = {L} m ({cset['reference']['length_name']}), origin "
            f"{cset['reference']['origin_aft_of_nose']} m aft of the nose, ρ = {cset['reference']['rho']} kg/m³.</p>",
            "<h2>Vehicle</h2>"]
+    if rep.get("three_view_svg"):  # the geometry's own three views (vehicle file input)
+        with open(path(rep["three_view_svg"])) as f:
+            svg = f.read()
+        svg = svg[svg.find("<svg"):]
+        out.append(f"<figure>{svg}<figcaption>Three views of the geometry ({html.escape(rep['input'])}), the "
+                   "surface the captive tests were computed on.</figcaption></figure>")
     vf = vehicle_figure(figs, cset)
     if vf:
         out.append(figs.img(vf))

@@ -486,7 +486,8 @@ fs::path newestOutput(const fs::path& caseDir, const std::string& object, const 
   if (!fs::exists(root)) return best;
   for (const auto& e : fs::directory_iterator(root)) {
     char* end = nullptr;
-    const double t = std::strtod(e.path().filename().c_str(), &end);
+    const std::string folder = e.path().filename().string();  // kept alive while `end` points into it
+    const double t = std::strtod(folder.c_str(), &end);
     if (end && *end == '\0' && t > bestTime && !newestDat(e.path(), name).empty())
       bestTime = t, best = newestDat(e.path(), name);
   }
@@ -544,7 +545,8 @@ FoamForceHistory readFoamForces(const fs::path& caseDir, const std::string& name
   for (const auto& e : fs::directory_iterator(root))
     if (e.is_directory()) {
       char* end = nullptr;
-      const double t = std::strtod(e.path().filename().c_str(), &end);
+      const std::string folder = e.path().filename().string();  // kept alive while `end` points into it
+      const double t = std::strtod(folder.c_str(), &end);
       if (end && *end == '\0') starts.push_back({t, e.path()});
     }
   std::sort(starts.begin(), starts.end());

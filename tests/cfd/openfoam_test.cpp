@@ -187,7 +187,8 @@ TEST(OpenFoamChain, SphereDragAtReynolds100) {
   EXPECT_NEAR(r[0].prime[0], r[0].loads[0] / q, 1e-12);      // X' = X / (½ρU²L²), L = D = 1
   EXPECT_LT(std::abs(r[0].loads[1]), 0.005 * std::abs(r[0].loads[0]));  // axisymmetric: no side force
   EXPECT_GT(r[0].panels, 10000);  // cells of the mesh
-  EXPECT_NE(r[0].notes.find("converged"), std::string::npos);
+  EXPECT_NE(r[0].notes.find("; converged"), std::string::npos) << r[0].notes;
+  EXPECT_EQ(r[0].notes.find("NOT converged"), std::string::npos) << r[0].notes;
   RecordProperty("sphere_CD", std::to_string(CD));
   // The database row, and a second batch served from it without running OpenFOAM.
   const auto rows = db.runs(store.campaign);
