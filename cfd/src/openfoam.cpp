@@ -701,7 +701,7 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
         if (runAllrun(meshDir, options_.processes) != 0) fail(meshDir, "meshing failed\n" + logTail(meshDir));
       }
       checkMeshLog(meshDir);
-      std::cerr << fmt::format("  running {} ({} iterations, {} rank{}) …\n", caseDir.string(), options_.iterations,
+      std::cerr << fmt::format("\n  running {} ({} iterations, {} rank{}) …\n", caseDir.string(), options_.iterations,
                                options_.processes, options_.processes > 1 ? "s" : "")
                 << std::flush;
       if (runAllrun(caseDir, options_.processes) != 0) fail(caseDir, "solver failed\n" + logTail(caseDir));
