@@ -688,6 +688,16 @@ int main(int argc, char** argv) {
       ca.out = (data / "stability").string();
       int rc = runCase(toCase(ca, "stability"));
       manifest["stability"] = fs::absolute(data / "stability" / "stability.json").string();
+      // Angles beyond the rudder's limit would repeat the limit's turn: left out, with a message.
+      const double rudderMax = (set.rudder ? set.rudder->maxDeflection : co::ControlSurface{}.maxDeflection) * 180 / M_PI;
+      std::vector<double> rudders;
+      for (double d : repRudders)
+        if (std::abs(d) <= rudderMax + 1e-9)
+          rudders.push_back(d);
+        else
+          std::cerr << fmt::format("manta report: rudder {:g}° left out: beyond the set's limit {:g}°\n", d, rudderMax);
+      if (rudders.empty()) rudders.push_back(rudderMax);
+      repRudders = rudders;
       for (double d : repRudders) {
         ca.out = (data / fmt::format("turn_{:g}", d)).string();
         Case c = toCase(ca, "turn");
