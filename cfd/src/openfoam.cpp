@@ -223,12 +223,10 @@ std::string fvSolution(const std::string& velocity, bool turbulent) {
   s += "solvers\n{\n"
        "    p\n    {\n        solver          GAMG;\n        smoother        GaussSeidel;\n"
        "        tolerance       1e-7;\n        relTol          0.05;\n    }\n"
-       "    Phi\n    {\n        $p;\n        relTol          0.01;\n    }\n"
        "    \"" + others + "\"\n    {\n        solver          smoothSolver;\n        smoother        symGaussSeidel;\n"
        "        tolerance       1e-8;\n        relTol          0.1;\n    }\n}\n\n"
        // SIMPLEC (consistent) with the relaxation of notes §5.
        "SIMPLE\n{\n    consistent      yes;\n    nNonOrthogonalCorrectors 0;\n}\n\n"
-       "potentialFlow\n{\n    nNonOrthogonalCorrectors 3;\n}\n\n"
        // U 0.7, k and ω 0.5: the AFF-8 coarse drift runs need more relaxation than notes §5's 0.9/0.7.
        "relaxationFactors\n{\n    fields { p 1; }\n    equations\n    {\n        " + velocity +
        " 0.7;\n        k 0.5;\n        omega 0.5;\n    }\n}\n";
@@ -340,7 +338,7 @@ void writeInitialFields(const fs::path& dir, const FlowFields& f) {
   };
   scalar("k", "[0 2 -2 0 0 0 0]", k, "kqRWallFunction");
   scalar("omega", "[0 0 -1 0 0 0 0]", omega, "omegaWallFunction");
-  scalar("nut", "[0 2 -1 0 0 0 0]", f.turbulent ? 0.0 : 0.0, "nutUSpaldingWallFunction");
+  scalar("nut", "[0 2 -1 0 0 0 0]", 0.0, "nutUSpaldingWallFunction");
 }
 
 // Solid names of an ASCII STL (snappy turns each into the patch vehicle_<name>).
@@ -909,10 +907,9 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
       return captiveCsvRow(r);
     }());
     const std::string mesh = fs::relative(meshDir, dir).string();
-    // The runs start from the uniform onset flow. potentialFoam's initial field (singular at the
-    // fins' sharp trailing edges) made simpleFoam diverge within ten iterations at 4° drift on
+    // The runs start from the uniform onset flow (0/): potentialFoam's initial field (singular at
+    // the fins' sharp trailing edges) made simpleFoam diverge within ten iterations at 4° drift on
     // the coarse AFF-8 mesh; from the uniform field the same run converges.
-    const std::string init;
     writeText(dir / "Allrun",
               scriptPrologue(app + " run " + dir.filename().string() + " of " + vehicle_.name, options_.processes) +
                   "if [ ! -f constant/polyMesh/faces ]; then\n"
@@ -927,11 +924,9 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
                   "  if [ ! -f .manta_decomposed ]; then\n"
                   "    step decomposePar decomposePar -force\n"
                   "    touch .manta_decomposed\n"
-                  "  fi\n" +
-                  (init.empty() ? "" : "  ls -d processor0/[1-9]* > /dev/null 2>&1 || step potentialFoam $MPI " + init + " -parallel\n") +
+                  "  fi\n"
                   "  step " + app + " $MPI " + app + " -parallel\n"
-                  "else\n" +
-                  (init.empty() ? "" : "  ls -d [1-9]* > /dev/null 2>&1 || step potentialFoam " + init + "\n") +
+                  "else\n"
                   "  step " + app + " " + app + "\n"
                   "fi\n"
                   "touch .manta_done\n");

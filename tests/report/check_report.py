@@ -50,9 +50,9 @@ def main():
             fail(f"{svg}: not an SVG document")
         if entry["points"] <= 0:
             fail(f"{name}: no data plotted")
-        if html.count("data:image/png;base64,") < len(manifest):
-            fail("report.html does not embed every figure")
         print(f"  {name}: {shape[1]}x{shape[0]} px, {entry['points']} points")
+    if html.count("data:image/png;base64,") < len(manifest):
+        fail("report.html does not embed every figure")
     for needle in ("G_h", "G_v", "tactical diameter", "Coefficients"):
         if needle not in html:
             fail(f"report.html lacks '{needle}'")
