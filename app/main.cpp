@@ -202,12 +202,12 @@ static std::int64_t panelCampaign(manta::coefficients::Database& db, const std::
   const std::string vehicleText((std::istreambuf_iterator<char>(vin)), std::istreambuf_iterator<char>());
   const auto& m = opt.mesh;
   const std::string settings = fmt::format(
-      "panel; mesh {} {} {} {} conforming={}; deflection={}; friction={} hull_crossflow={} "
+      "panel; mesh {} {} {} {} conforming={}; deflection={}; wake={}; friction={} hull_crossflow={} "
       "appendage_crossflow={}; rho={} nu={} L={} origin={}",
       m.hullAxial, m.hullCircumferential, m.wingChordwise, m.wingSpanwise, m.conformingRoots,
-      opt.deflection == manta::cfd::DeflectionModel::Geometry ? "geometry" : "linearised", opt.friction,
-      opt.hullCrossFlow, opt.appendageCrossFlow, vf.reference.rho, vf.reference.nu, vf.reference.length,
-      vf.reference.originAftOfNose);
+      opt.deflection == manta::cfd::DeflectionModel::Geometry ? "geometry" : "linearised",
+      opt.wake == manta::cfd::WakeModel::OnsetFlow ? "onset" : "body", opt.friction, opt.hullCrossFlow,
+      opt.appendageCrossFlow, vf.reference.rho, vf.reference.nu, vf.reference.length, vf.reference.originAftOfNose);
   return db.campaign(vf.vehicle.name, manta::coefficients::fingerprint(vehicleText), "panel", settings);
 }
 
@@ -398,7 +398,7 @@ int main(int argc, char** argv) {
 
   std::string capFile, capOut;
   int capPanels = 0;
-  std::string capDeflection = "linearised", capDb;
+  std::string capDeflection = "linearised", capWake = "body", capDb;
   auto* cap = app.add_subcommand("captive", "virtual captive tests (seed matrix): embedded panel solver or OpenFOAM");
   cap->add_option("VEHICLE", capFile, "vehicle TOML file")->required()->check(CLI::ExistingFile);
   cap->add_option("--panels", capPanels, "target panel count (default: the file's [mesh])");
@@ -406,6 +406,9 @@ int main(int argc, char** argv) {
   cap->add_option("--deflection", capDeflection,
                   "control deflections: linearised (turned normals, one matrix) or geometry (re-meshed)")
       ->check(CLI::IsMember({"linearised", "geometry"}));
+  cap->add_option("--wake", capWake,
+                  "trailing-edge wakes: body (straight aft, planar; default) or onset (along each run's onset flow)")
+      ->check(CLI::IsMember({"body", "onset"}));
   cap->add_option("--db", capDb, "coefficient database (SQLite): runs stored as they finish, finished runs reused");
   bool capFit = false;
   std::string capMatrix;
@@ -441,8 +444,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   rep->add_option("--out", repOut, "report folder: report.html, figures/*.png|svg, data/")->required();
   rep->add_option("--db", repDb, "coefficient database of the pipeline runs (vehicle TOML; default DIR/manta.db)");
-  rep->add_option("--reference", repReference, "reference set for the coefficient table (default: the vehicle "
-                                               "file's reference_set)")
+  rep->add_option("--reference", repReference,
+                  "reference set for the coefficient table (default: the vehicle "
+                  "file's reference_set)")
       ->check(CLI::ExistingFile);
   rep->add_option("--compare", repCompare, "further coefficient sets whose turning circles are overlaid")
       ->check(CLI::ExistingFile);
@@ -487,6 +491,7 @@ int main(int argc, char** argv) {
       cfd::PanelCaptiveOptions opt;
       opt.mesh = capPanels > 0 ? cfd::MeshOptions::forPanelCount(vf.vehicle, capPanels) : vf.mesh;
       opt.deflection = capDeflection == "geometry" ? cfd::DeflectionModel::Geometry : cfd::DeflectionModel::Linearised;
+      opt.wake = capWake == "onset" ? cfd::WakeModel::OnsetFlow : cfd::WakeModel::BodyAxis;
       const auto t0 = std::chrono::steady_clock::now();
       const bool foam = capSolver == "openfoam";
       if (!foam && (capPrepare || capCollect))
@@ -499,7 +504,7 @@ int main(int argc, char** argv) {
         fo.iterations = capIterations;
         fo.window = std::min(fo.window, std::max(2, capIterations / 4));
         fo.turbulent = !capLaminar;
-        fo.workDir = !capWork.empty() ? fs::path(capWork)
+        fo.workDir = !capWork.empty()  ? fs::path(capWork)
                      : !capOut.empty() ? fs::path(capOut) / "openfoam"
                                        : fs::path("openfoam") / fs::path(capFile).stem();
         fo.mode = capPrepare   ? cfd::OpenFoamOptions::Mode::Prepare
@@ -521,7 +526,8 @@ int main(int argc, char** argv) {
       cfd::CaptiveStore store;
       if (!capDb.empty()) {
         db = std::make_unique<co::Database>(capDb);
-        store = {db.get(), foam ? foamCampaign(*db, capFile, vf, fo, capStlPanels) : panelCampaign(*db, capFile, vf, opt)};
+        store = {db.get(),
+                 foam ? foamCampaign(*db, capFile, vf, fo, capStlPanels) : panelCampaign(*db, capFile, vf, opt)};
       }
       int served = 0;
       std::vector<cfd::CaptiveRunFailure> failures;
@@ -674,7 +680,8 @@ int main(int argc, char** argv) {
       const co::CoefficientSet set = co::readCoefficientSet(setFile);
       if (!manifest.contains("title")) manifest["title"] = set.vehicleName + ": stability and maneuvers";
       manifest["set"] = fs::absolute(setFile).string();
-      if (!captive.empty()) manifest["captive"] = fs::absolute(captive).string(), manifest["fits"] = fs::absolute(fits).string();
+      if (!captive.empty())
+        manifest["captive"] = fs::absolute(captive).string(), manifest["fits"] = fs::absolute(fits).string();
       if (!reference.empty()) {
         // Compared on the set's own length and origin.
         const auto r = co::onReference(co::readCoefficientSet(reference), set.reference.length,
@@ -689,7 +696,8 @@ int main(int argc, char** argv) {
       int rc = runCase(toCase(ca, "stability"));
       manifest["stability"] = fs::absolute(data / "stability" / "stability.json").string();
       // Angles beyond the rudder's limit would repeat the limit's turn: left out, with a message.
-      const double rudderMax = (set.rudder ? set.rudder->maxDeflection : co::ControlSurface{}.maxDeflection) * 180 / M_PI;
+      const double rudderMax =
+          (set.rudder ? set.rudder->maxDeflection : co::ControlSurface{}.maxDeflection) * 180 / M_PI;
       std::vector<double> rudders;
       for (double d : repRudders)
         if (std::abs(d) <= rudderMax + 1e-9)
@@ -722,8 +730,8 @@ int main(int argc, char** argv) {
           Case c = toCase(cc, "turn");
           c.rudderDeg = compareRudder;
           rc = std::max(rc, runCase(c));
-          manifest["compare"].push_back(
-              {{"label", fmt::format("{} (δr = {:g}°)", sets[i].first, compareRudder)}, {"dir", fs::absolute(cc.out).string()}});
+          manifest["compare"].push_back({{"label", fmt::format("{} (δr = {:g}°)", sets[i].first, compareRudder)},
+                                         {"dir", fs::absolute(cc.out).string()}});
         }
       ca.out = (data / "zigzag").string();
       ca.sample = 0.1;  // a zig-zag lasts seconds for a model-scale boat

@@ -46,10 +46,12 @@ void panelSolve(benchmark::State& state) {
 
 // The whole seed matrix (54 runs) for SUBOFF AFF-8 through the captive interface, from the
 // vehicle to the last row: meshing, one factorisation (linearised deflections), 54 solves.
+// Arguments: target panel count, and 1 for wakes along each run's onset flow (0: body axis).
 void captiveSeedMatrixAff8(benchmark::State& state) {
   const manta::cfd::Vehicle v = manta::cfd::suboffPreset("AFF-8");
   manta::cfd::PanelCaptiveOptions o;
   o.mesh = manta::cfd::MeshOptions::forPanelCount(v, int(state.range(0)));
+  o.wake = state.range(1) ? manta::cfd::WakeModel::OnsetFlow : manta::cfd::WakeModel::BodyAxis;
   const manta::cfd::CaptiveReference ref{998.13, 1.0e-6, 4.261, 2.013};
   const auto matrix = manta::cfd::seedMatrix();
   int panels = 0;
@@ -66,6 +68,7 @@ void captiveRunAff8(benchmark::State& state) {
   const manta::cfd::Vehicle v = manta::cfd::suboffPreset("AFF-8");
   manta::cfd::PanelCaptiveOptions o;
   o.mesh = manta::cfd::MeshOptions::forPanelCount(v, int(state.range(0)));
+  o.wake = state.range(1) ? manta::cfd::WakeModel::OnsetFlow : manta::cfd::WakeModel::BodyAxis;
   auto solver = manta::cfd::makePanelCaptiveSolver(v, o, {998.13, 1.0e-6, 4.261, 2.013});
   manta::cfd::CaptiveCondition c{"drift", 3.0};
   c.drift = 0.1;
@@ -75,8 +78,14 @@ void captiveRunAff8(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(captiveSeedMatrixAff8)->Arg(2000)->Arg(4000)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
-BENCHMARK(captiveRunAff8)->Arg(4000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(captiveSeedMatrixAff8)
+    ->Args({2000, 0})
+    ->Args({4000, 0})
+    ->Args({4000, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+BENCHMARK(captiveRunAff8)->Args({4000, 0})->Args({4000, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(panelSetup)->Arg(1000)->Arg(2000)->Arg(4000)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(panelSolve)->Arg(1000)->Arg(2000)->Arg(4000)->Unit(benchmark::kMillisecond);
 BENCHMARK(meshAff8)->Arg(4000)->Arg(10000)->Arg(40000)->Unit(benchmark::kMillisecond);

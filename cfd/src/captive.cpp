@@ -125,7 +125,7 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     auto it = cache_.find(key);
     if (it != cache_.end()) return it->second;
     Entry e{deflect(vehicle_, dr, ds, db), nullptr};
-    e.solver = std::make_unique<PanelSolver>(buildMesh(e.vehicle, options_.mesh));
+    e.solver = std::make_unique<PanelSolver>(buildMesh(e.vehicle, options_.mesh), options_.wake);
     return cache_.emplace(key, std::move(e)).first->second;
   }
 
@@ -223,8 +223,7 @@ std::string captiveCsvRow(const CaptiveResult& r) {
 
 std::vector<CaptiveResult> runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
                                      const CaptiveReference& /*reference*/, const std::filesystem::path& csv,
-                                     const CaptiveStore& store, int* served,
-                                     std::vector<CaptiveRunFailure>* failures) {
+                                     const CaptiveStore& store, int* served, std::vector<CaptiveRunFailure>* failures) {
   std::ofstream out;
   if (!csv.empty() && !store.database) {
     const bool fresh = !std::filesystem::exists(csv) || std::filesystem::file_size(csv) == 0;
@@ -254,7 +253,8 @@ std::vector<CaptiveResult> runMatrix(CaptiveSolver& solver, const std::vector<Ca
         results.push_back(solver.run(c));
       } catch (const CaptiveRunFailure& f) {
         if (!f.pending && store.database) store.database->recordFailure(store.campaign, conditionRow(c), f.what());
-        if (!f.pending) std::cerr << fmt::format("\n  captive test {}/{} ({}) failed: {}\n", i + 1, matrix.size(), c.test, f.what());
+        if (!f.pending)
+          std::cerr << fmt::format("\n  captive test {}/{} ({}) failed: {}\n", i + 1, matrix.size(), c.test, f.what());
         if (failures) failures->push_back(f);
         continue;
       }

@@ -1,6 +1,8 @@
 #include "manta/cfd/panel_method.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -68,8 +70,129 @@ struct PanelSolver::Impl {
   struct Wake {
     Eigen::Vector3d a, b, normal;
     int upper, lower;
+    int sheet;  // index of the trailing edge (one wing's sheet of strips)
   };
   std::vector<Wake> wakes;
+  WakeModel wakeModel = WakeModel::OnsetFlow;
+  double extent = 1;         // diagonal of the body's bounding box [m]
+  Eigen::MatrixXd wakeBase;  // N × m: doublet influence of each body-axis wake strip (unit Δφ)
+  // Hull of revolution about the x axis as stations (x, radius), sorted by x, for keeping
+  // traced wakes out of the hull.
+  std::vector<double> hullX, hullR;
+
+  // Doublet influence at every collocation point of a unit-strength strip whose edges are the
+  // polylines a and b (quads (a_k, b_k, b_k+1, a_k+1) oriented so their normal is on the side of
+  // `upper`). The last quad may be very long, so it is always integrated exactly; others are
+  // point doublets beyond six quad sizes.
+  Eigen::VectorXd stripInfluence(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
+                                 const Eigen::Vector3d& upper) const {
+    struct Quad {
+      Eigen::Vector3d v[4], centre, areaVector;
+      double size;
+    };
+    std::vector<Quad> quads;
+    for (std::size_t k = 0; k + 1 < a.size(); ++k) {
+      Quad q{{a[k], b[k], b[k + 1], a[k + 1]}, {}, {}, 0};
+      if ((q.v[2] - q.v[0]).cross(q.v[3] - q.v[1]).dot(upper) < 0) std::swap(q.v[1], q.v[3]);
+      q.centre = 0.25 * (q.v[0] + q.v[1] + q.v[2] + q.v[3]);
+      q.areaVector = 0.5 * (q.v[2] - q.v[0]).cross(q.v[3] - q.v[1]);
+      q.size = std::max((q.v[2] - q.v[0]).norm(), (q.v[3] - q.v[1]).norm());
+      quads.push_back(q);
+    }
+    const int N = int(centroid.size());
+    Eigen::VectorXd out(N);
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < N; ++i) {
+      double dbl = 0;
+      for (std::size_t k = 0; k < quads.size(); ++k) {
+        const auto& q = quads[k];
+        const Eigen::Vector3d R = q.centre - centroid[i];
+        const double r = R.norm();
+        if (k + 1 < quads.size() && r > 6 * q.size)
+          dbl -= q.areaVector.dot(R) / (kFourPi * r * r * r);
+        else
+          dbl += triangleInfluence(centroid[i], q.v[0], q.v[1], q.v[2]).doublet +
+                 triangleInfluence(centroid[i], q.v[0], q.v[2], q.v[3]).doublet;
+      }
+      out[i] = dbl;
+    }
+    return out;
+  }
+
+  // Radius of the hull of revolution at x and its slope dR/dx; false outside the hull.
+  bool hullRadius(double x, double& R, double& slope) const {
+    if (hullX.size() < 2 || x <= hullX.front() || x >= hullX.back()) return false;
+    const auto hi = std::upper_bound(hullX.begin(), hullX.end(), x) - hullX.begin();
+    slope = (hullR[hi] - hullR[hi - 1]) / (hullX[hi] - hullX[hi - 1]);
+    R = hullR[hi - 1] + slope * (x - hullX[hi - 1]);
+    return true;
+  }
+
+  // A point moved radially onto the hull's surface if it lies inside (or always, `attach`);
+  // true if it was moved.
+  bool keepOutOfHull(Eigen::Vector3d& p, bool attach) const {
+    double R, slope;
+    if (!hullRadius(p.x(), R, slope)) return false;
+    const double rho = std::hypot(p.y(), p.z());
+    if ((rho >= R && !attach) || rho < 1e-12 * extent) return false;
+    p.y() *= R / rho;
+    p.z() *= R / rho;
+    return true;
+  }
+
+  // Path of a trailing-edge vertex along the relative flow −(V + Ω × (x − origin)) (midpoint
+  // steps, fine along the hull, then one straight segment 50 body lengths long). A path that
+  // starts on the hull (a wing root) is kept on it, radially projected, so the sheet stays
+  // attached to the hull; others are only kept out of it. `moved` is set when the path
+  // differs from the straight line along the onset flow at the vertex.
+  std::vector<Eigen::Vector3d> trace(const Eigen::Vector3d& p0, const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
+                                     const Eigen::Vector3d& origin, bool& moved) const {
+    auto direction = [&](const Eigen::Vector3d& x) { return (-(V + Omega.cross(x - origin))).normalized(); };
+    double R0, slope;
+    const bool onHull = hullRadius(p0.x(), R0, slope) && std::abs(std::hypot(p0.y(), p0.z()) - R0) < 1e-6 * extent;
+    const double fine = extent / 100, coarse = extent / 8;
+    std::vector<Eigen::Vector3d> path{p0};
+    Eigen::Vector3d p = p0;
+    double travelled = 0, R;
+    while (travelled < 1.5 * extent) {
+      const double h = hullRadius(p.x() - fine, R, slope) ? fine : coarse;
+      p += h * direction(p + 0.5 * h * direction(p));
+      keepOutOfHull(p, onHull);
+      path.push_back(p);
+      travelled += h;
+    }
+    const Eigen::Vector3d straight = -(V + Omega.cross(p0 - origin)).normalized();
+    for (const auto& q : path) moved = moved || ((q - p0) - (q - p0).dot(straight) * straight).norm() > 1e-9 * extent;
+    path.push_back(p + 50.0 * extent * direction(p));
+    return path;
+  }
+
+  // The wake strips of a steady motion; `aligned` is false when they are the body-axis ones
+  // (WakeModel::BodyAxis, or a motion straight ahead without rotation).
+  std::vector<PanelSolver::WakeStrip> wakeStrips(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
+                                                 const Eigen::Vector3d& origin, bool& aligned) const {
+    const double U = V.norm();
+    const bool rotating = Omega.norm() * extent > 1e-12 * U;
+    aligned =
+        wakeModel == WakeModel::OnsetFlow && U > 0 && (rotating || V.x() <= 0 || std::hypot(V.y(), V.z()) > 1e-12 * U);
+    std::vector<PanelSolver::WakeStrip> strips;
+    for (const auto& w : wakes) {
+      PanelSolver::WakeStrip s;
+      if (!aligned) {
+        const Eigen::Vector3d d(-50.0 * extent, 0, 0);
+        s.a = {w.a, w.a + d};
+        s.b = {w.b, w.b + d};
+      } else {
+        bool moved = false;
+        s.a = trace(w.a, V, Omega, origin, moved);
+        s.b = trace(w.b, V, Omega, origin, moved);
+        // Without rotation and without the hull in the way the path is one straight line.
+        if (!rotating && !moved) s.a = {s.a.front(), s.a.back()}, s.b = {s.b.front(), s.b.back()};
+      }
+      strips.push_back(std::move(s));
+    }
+    return strips;
+  }
 
   // F = −∮ p n dS and its moment about `origin`, p(i) the pressure p − p∞ on panel i.
   template <class Pressure>
@@ -84,16 +207,76 @@ struct PanelSolver::Impl {
     return F;
   }
 
-  Eigen::Vector3d surfaceGradient(const Eigen::VectorXd& phi, int i) const {
-    Eigen::VectorXd d(neighbours[i].size());
-    for (std::size_t k = 0; k < neighbours[i].size(); ++k) d[k] = phi[neighbours[i][k]] - phi[i];
-    return gradient[i] * d;
+  // Tangential gradient from the neighbours `nb` of panel i: weighted least squares
+  // g = argmin Σ w (Δφ − g·Δx)², w = 1/|Δx|², in a tangent basis (3 × |nb|).
+  Eigen::Matrix<double, 3, Eigen::Dynamic> leastSquaresGradient(int i, const std::vector<int>& nb) const {
+    const Eigen::Vector3d n = normal[i];
+    const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    const int m = int(nb.size());
+    Eigen::MatrixXd X(m, 2);
+    Eigen::VectorXd w(m);
+    for (int k = 0; k < m; ++k) {
+      const Eigen::Vector3d d = centroid[nb[k]] - centroid[i];
+      X(k, 0) = d.dot(t1);
+      X(k, 1) = d.dot(t2);
+      w[k] = 1.0 / d.squaredNorm();
+    }
+    const Eigen::Matrix2d XtWX = X.transpose() * w.asDiagonal() * X;
+    const Eigen::MatrixXd G2 = XtWX.ldlt().solve(X.transpose() * w.asDiagonal());  // 2×m
+    Eigen::Matrix<double, 3, 2> T;
+    T.col(0) = t1;
+    T.col(1) = t2;
+    return T * G2;
+  }
+
+  // Stencils that reach across a wake sheet attached to the surface (a wing root's wake lying
+  // on the hull): φ jumps by Δφ there, so a difference across it is not a gradient. A wake's
+  // unit doublet influence jumps by 1 across its sheet, so neighbours whose influences from
+  // one strip differ by more than 0.3 are on opposite sides (an attached sheet seen from
+  // beside its root gives ±¼). Those panels get a one-sided stencil from the remaining
+  // neighbours, if they still span the tangent plane. The influences of a wing's strips are
+  // summed: the jump is that of the whole sheet.
+  using Stencils = std::map<int, std::pair<std::vector<int>, Eigen::Matrix<double, 3, Eigen::Dynamic>>>;
+  Stencils cutStencils(const Eigen::MatrixXd& strips) const {
+    Stencils out;
+    if (strips.cols() == 0) return out;
+    int sheets = 0;
+    for (const auto& w : wakes) sheets = std::max(sheets, w.sheet + 1);
+    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(strips.rows(), sheets);
+    for (int j = 0; j < int(wakes.size()); ++j) W.col(wakes[j].sheet) += strips.col(j);
+    for (int i = 0; i < int(centroid.size()); ++i) {
+      std::vector<int> kept;
+      for (int j : neighbours[i])
+        if (((W.row(j) - W.row(i)).cwiseAbs().maxCoeff()) <= 0.3) kept.push_back(j);
+      if (kept.size() == neighbours[i].size()) continue;
+      Eigen::Matrix2d XtX = Eigen::Matrix2d::Zero();
+      const Eigen::Vector3d t1 = normal[i].unitOrthogonal(), t2 = normal[i].cross(t1);
+      for (int j : kept) {
+        const Eigen::Vector2d d((centroid[j] - centroid[i]).dot(t1), (centroid[j] - centroid[i]).dot(t2));
+        XtX += d * d.transpose() / d.squaredNorm();
+      }
+      if (kept.size() < 2 || XtX.determinant() < 1e-3) continue;  // too few left: keep the full stencil
+      out.emplace(i, std::make_pair(kept, leastSquaresGradient(i, kept)));
+    }
+    return out;
+  }
+  Stencils baseStencils;
+
+  Eigen::Vector3d surfaceGradient(const Eigen::VectorXd& phi, int i, const Stencils* cut = nullptr) const {
+    const Stencils& c = cut ? *cut : baseStencils;
+    const auto it = c.find(i);
+    const auto& nb = it == c.end() ? neighbours[i] : it->second.first;
+    const auto& G = it == c.end() ? gradient[i] : it->second.second;
+    Eigen::VectorXd d(nb.size());
+    for (std::size_t k = 0; k < nb.size(); ++k) d[k] = phi[nb[k]] - phi[i];
+    return G * d;
   }
 };
 
-PanelSolver::PanelSolver(const SurfaceMesh& mesh) : impl_(std::make_unique<Impl>()) {
+PanelSolver::PanelSolver(const SurfaceMesh& mesh, WakeModel wake) : impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
   I.mesh = mesh;
+  I.wakeModel = wake;
   std::vector<int> solverIndex(mesh.panels.size(), -1);
   for (const auto& p : mesh.parts) {
     if (!p.wetted) continue;  // wing-root caps inside the hull
@@ -161,29 +344,37 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh) : impl_(std::make_unique<Impl>
   if (!mesh.trailingEdges.empty()) I.bodyOnly = A;
   Eigen::Vector3d lo = mesh.vertices[0], hi = mesh.vertices[0];
   for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  const Eigen::Vector3d downstream(-50.0 * (hi - lo).norm(), 0, 0);
-  for (const auto& te : mesh.trailingEdges)
-    for (std::size_t j = 0; j < te.edges.size(); ++j) {
-      Impl::Wake w{mesh.vertices[te.edges[j][0]], mesh.vertices[te.edges[j][1]], Eigen::Vector3d::Zero(),
-                   solverIndex[te.upperPanels[j]], solverIndex[te.lowerPanels[j]]};
+  I.extent = (hi - lo).norm();
+  const Eigen::Vector3d downstream(-50.0 * I.extent, 0, 0);
+  for (std::size_t t = 0; t < mesh.trailingEdges.size(); ++t)
+    for (std::size_t j = 0; j < mesh.trailingEdges[t].edges.size(); ++j) {
+      const auto& te = mesh.trailingEdges[t];
+      Impl::Wake w{mesh.vertices[te.edges[j][0]],  mesh.vertices[te.edges[j][1]],  Eigen::Vector3d::Zero(),
+                   solverIndex[te.upperPanels[j]], solverIndex[te.lowerPanels[j]], int(t)};
       if ((w.b - w.a).norm() < 1e-12 || w.upper < 0 || w.lower < 0) continue;  // zero-length TE segment
       w.normal = (w.b - w.a).cross(downstream).normalized();
       if (w.normal.dot(I.centroid[w.upper] - I.centroid[w.lower]) < 0) std::swap(w.a, w.b), w.normal = -w.normal;
       I.wakes.push_back(w);
     }
-  for (const auto& w : I.wakes) {
-    // Quad (a, b, b + d, a + d), oriented so its normal points to the upper side.
-    const Eigen::Vector3d c = w.b + downstream, d = w.a + downstream;
-    Eigen::Vector3d v0 = w.a, v1 = w.b, v2 = c, v3 = d;
-    if ((v2 - v0).cross(v3 - v1).dot(w.normal) < 0) std::swap(v1, v3);
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < N; ++i) {
-      const double dbl =
-          triangleInfluence(I.centroid[i], v0, v1, v2).doublet + triangleInfluence(I.centroid[i], v0, v2, v3).doublet;
-      // φ(P) gains ∫ Δφ ∂/∂n_w (1/4πr) dS over the wake, Δφ = φ_upper − φ_lower.
-      A(i, w.upper) -= dbl;
-      A(i, w.lower) += dbl;
-    }
+  I.wakeBase.resize(N, int(I.wakes.size()));
+  for (int j = 0; j < int(I.wakes.size()); ++j) {
+    const auto& w = I.wakes[j];
+    I.wakeBase.col(j) = I.stripInfluence({w.a, w.a + downstream}, {w.b, w.b + downstream}, w.normal);
+    // φ(P) gains ∫ Δφ ∂/∂n_w (1/4πr) dS over the wake, Δφ = φ_upper − φ_lower.
+    A.col(w.upper) -= I.wakeBase.col(j);
+    A.col(w.lower) += I.wakeBase.col(j);
+  }
+  // Hull stations for the wake paths: the largest vertex radius at each x of the hull part.
+  for (const auto& p : mesh.parts) {
+    if (p.name != "hull") continue;
+    std::map<double, double> station;
+    for (int k = p.firstPanel; k < p.firstPanel + p.panelCount; ++k)
+      for (int v : mesh.panels[k]) {
+        const auto& x = mesh.vertices[v];
+        double& r = station[x.x()];
+        r = std::max(r, std::hypot(x.y(), x.z()));
+      }
+    for (const auto& [x, r] : station) I.hullX.push_back(x), I.hullR.push_back(r);
   }
   I.lu.compute(A);
 
@@ -211,25 +402,9 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh) : impl_(std::make_unique<Impl>
         if (sharesOrdinaryVertex) nb.insert(j);
       }
     I.neighbours[i].assign(nb.begin(), nb.end());
-    // Tangent basis and weighted least squares g = argmin Σ w (Δφ − g·Δx)², w = 1/|Δx|².
-    const Eigen::Vector3d n = I.normal[i];
-    Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
-    const int m = int(I.neighbours[i].size());
-    Eigen::MatrixXd X(m, 2);
-    Eigen::VectorXd w(m);
-    for (int k = 0; k < m; ++k) {
-      const Eigen::Vector3d d = I.centroid[I.neighbours[i][k]] - I.centroid[i];
-      X(k, 0) = d.dot(t1);
-      X(k, 1) = d.dot(t2);
-      w[k] = 1.0 / d.squaredNorm();
-    }
-    const Eigen::Matrix2d XtWX = X.transpose() * w.asDiagonal() * X;
-    const Eigen::MatrixXd G2 = XtWX.ldlt().solve(X.transpose() * w.asDiagonal());  // 2×m
-    Eigen::Matrix<double, 3, 2> T;
-    T.col(0) = t1;
-    T.col(1) = t2;
-    I.gradient[i] = T * G2;
+    I.gradient[i] = I.leastSquaresGradient(i, I.neighbours[i]);
   }
+  I.baseStencils = I.cutStencils(I.wakeBase);
 }
 
 PanelSolver::~PanelSolver() = default;
@@ -278,11 +453,31 @@ PanelSolver::FlowSolution PanelSolver::steadyMotion(const Eigen::Vector3d& V, co
   }
   FlowSolution f;
   f.phi = solve(sigma);
+  bool aligned = false;
+  Impl::Stencils stencils;
+  const auto strips = I.wakes.empty() ? std::vector<WakeStrip>{} : I.wakeStrips(V, Omega, origin, aligned);
+  if (aligned) {
+    // The moved wakes replace the Kutta columns: A' = A + ΔC K with ΔC = W_body − W_moved
+    // (N × m) and K the m × N map φ ↦ Δφ = φ_upper − φ_lower. Woodbury:
+    // A'⁻¹b = x₀ − Z (I + K Z)⁻¹ K x₀ with x₀ = A⁻¹b and Z = A⁻¹ΔC (m extra solves).
+    const int m = int(I.wakes.size());
+    Eigen::MatrixXd W(N, m);
+    for (int j = 0; j < m; ++j) W.col(j) = I.stripInfluence(strips[j].a, strips[j].b, I.wakes[j].normal);
+    stencils = I.cutStencils(W);
+    const Eigen::MatrixXd Z = I.lu.solve(I.wakeBase - W);
+    Eigen::MatrixXd capacitance = Eigen::MatrixXd::Identity(m, m);
+    Eigen::VectorXd kx(m);
+    for (int j = 0; j < m; ++j) {
+      capacitance.row(j) += Z.row(I.wakes[j].upper) - Z.row(I.wakes[j].lower);
+      kx[j] = f.phi[I.wakes[j].upper] - f.phi[I.wakes[j].lower];
+    }
+    f.phi -= Z * capacitance.partialPivLu().solve(kx);
+  }
   f.velocity.resize(N);
   f.cp.resize(N);
   const double q = V.squaredNorm();
   for (int i = 0; i < N; ++i) {
-    const Eigen::Vector3d grad = I.surfaceGradient(f.phi, i) + sigma[i] * I.normal[i];
+    const Eigen::Vector3d grad = I.surfaceGradient(f.phi, i, aligned ? &stencils : nullptr) + sigma[i] * I.normal[i];
     f.velocity[i] = grad - VB[i];
     f.cp[i] = q > 0 ? 2 * (VB[i].dot(grad) - 0.5 * grad.squaredNorm()) / q : 0.0;
   }
@@ -295,6 +490,12 @@ Eigen::Matrix<double, 6, 1> PanelSolver::motionLoads(const FlowSolution& flow, c
                                                      const std::vector<Eigen::Vector3d>* normals) const {
   const double q = 0.5 * rho * V.squaredNorm();
   return impl_->integratePressure([&](int i) { return q * flow.cp[i]; }, origin, normals);
+}
+
+std::vector<PanelSolver::WakeStrip> PanelSolver::wakeGeometry(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
+                                                              const Eigen::Vector3d& origin) const {
+  bool aligned = false;
+  return impl_->wakeStrips(V, Omega, origin, aligned);
 }
 
 std::vector<Eigen::Vector3d> PanelSolver::normals() const { return impl_->normal; }

@@ -137,6 +137,65 @@ TEST(Junction, Aff8CaptiveTestsConvergeAndMirror) {
   EXPECT_TRUE(manta::test::relNear(r1.prime[5], g.prime[5], 0.06)) << r1.prime[5] << " vs " << g.prime[5];
 }
 
+// The sail's wake lies along the top of the hull, where the surface potential jumps by the
+// sail's root circulation: surface gradients there are one-sided. Across the jump the hull's
+// vertical force in drift grew like 1/h (−0.0078, −0.0107, −0.0153 at 1.7k, 3.3k, 6.7k panels
+// for 10°); with one-sided stencils it converges (0.0033, 0.0034, 0.0032).
+TEST(Junction, HullLoadsConvergeUnderAnAttachedWake) {
+  const Vehicle v = suboffPreset("AFF-8");
+  const double U = 3, b = 10 * kDeg, rho = kRef.rho, L = kRef.length;
+  const Eigen::Vector3d O(-kRef.originAftOfNose, 0, 0), V(U * std::cos(b), -U * std::sin(b), 0);
+  auto hullZ = [&](int panels, WakeModel wake) {
+    const auto mesh = buildMesh(v, MeshOptions::forPanelCount(v, panels));
+    const PanelSolver s(mesh, wake);
+    const auto f = s.steadyMotion(V, Eigen::Vector3d::Zero(), O);
+    const auto n = s.normals();
+    const auto& hull = mesh.parts.front();
+    EXPECT_EQ(hull.name, "hull");
+    double Z = 0;
+    for (int i = 0; i < s.panelCount(); ++i) {
+      const int k = s.meshPanel(i);
+      if (k >= hull.firstPanel && k < hull.firstPanel + hull.panelCount)
+        Z -= 0.5 * rho * U * U * f.cp[i] * mesh.area(k) * n[i].z();
+    }
+    return Z / (0.5 * rho * U * U * L * L);
+  };
+  const double z1 = hullZ(1500, WakeModel::BodyAxis), z2 = hullZ(3000, WakeModel::BodyAxis);
+  std::printf("hull Z' at 10 deg drift: %.6f, %.6f\n", z1, z2);
+  EXPECT_LT(std::abs(z2 - z1), 0.08 * std::abs(z2));
+  EXPECT_GT(z2, 0.0);  // the sail's suction is not spread over the top of the hull
+}
+
+// The onset-flow wake model on the appended vehicle keeps the mirror symmetry of ±β, and a
+// rotating arm of very large radius is the straight tow.
+TEST(Junction, OnsetFlowWakesMirrorAndReachTheStraightTow) {
+  const Vehicle v = suboffPreset("AFF-8");
+  PanelCaptiveOptions o;
+  o.mesh = MeshOptions::forPanelCount(v, 1500);
+  o.wake = WakeModel::OnsetFlow;
+  auto s = makePanelCaptiveSolver(v, o, kRef);
+  CaptiveCondition p{"drift", 3.0}, m{"drift", 3.0}, arm{"arm_yaw", 3.0}, tow{"straight", 3.0};
+  p.drift = 6 * kDeg;
+  m.drift = -p.drift;
+  arm.armRadius = 1e6;
+  const auto rp = s->run(p), rm = s->run(m), ra = s->run(arm), rt = s->run(tow);
+  EXPECT_NEAR(rp.prime[1], -rm.prime[1], 1e-8 * std::abs(rp.prime[1]));
+  EXPECT_NEAR(rp.prime[5], -rm.prime[5], 1e-8 * std::abs(rp.prime[5]));
+  EXPECT_NEAR(rp.prime[2], rm.prime[2], 1e-8 * std::abs(rp.prime[1]));
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(ra.prime[i], rt.prime[i], 1e-5 * std::abs(rt.prime[0])) << i;
+  // The wakes follow the drift: the sail's wake clears the upper rudder by the drift angle.
+  PanelSolver solver(buildMesh(v, o.mesh), WakeModel::OnsetFlow);
+  const auto strips = solver.wakeGeometry(p.velocity(), Eigen::Vector3d::Zero(), Eigen::Vector3d(-2.013, 0, 0));
+  const auto& tip = strips[0].b;  // first sheet: the sail
+  int passing = 0;
+  for (const auto& q : tip) {
+    if (q.x() > -3.8 || q.x() < -4.0) continue;
+    EXPECT_GT(std::abs(q.y()), 2.5 * std::tan(p.drift) * 0.9) << q.transpose();
+    ++passing;
+  }
+  EXPECT_GT(passing, 0);
+}
+
 // Added mass of an appended vehicle is the non-circulatory one: symmetric, positive definite.
 TEST(Junction, AddedMassIsSymmetricWithLiftingSurfaces) {
   const Vehicle v = suboffPreset("AFF-8");

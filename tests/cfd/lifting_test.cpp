@@ -63,3 +63,36 @@ TEST(LiftingSurface, EllipticWingInducedDrag) {
               ideal / e.CDi);
   EXPECT_TRUE(manta::test::relNear(e.CDi, ideal, 0.07));
 }
+
+// The onset-flow wake model moves the wakes by a low-rank (Woodbury) update of the one
+// factorisation. A wing at incidence with its wake along the onset flow must then give the
+// loads of the same wing rotated into the onset flow, whose body-axis wake lies along the
+// same line (solved directly); and it differs from the planar wake at second order.
+TEST(LiftingSurface, OnsetFlowWakeEqualsRotatedWing) {
+  const double alpha = 10 * M_PI / 180, U = 1, rho = 1;
+  const auto mesh = isolatedWingMesh(
+      4.0, [](double) { return 1.0; }, 0.0, sectionFromName("naca0012"), 10, 10);
+  const Eigen::Vector3d V = U * Eigen::Vector3d(std::cos(alpha), 0, std::sin(alpha));  // body velocity
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  const PanelSolver onset(mesh, WakeModel::OnsetFlow), planar(mesh, WakeModel::BodyAxis);
+  const auto Fo = onset.motionLoads(onset.steadyMotion(V, zero, zero), V, zero, rho, zero);
+  const auto Fp = planar.motionLoads(planar.steadyMotion(V, zero, zero), V, zero, rho, zero);
+  // The rotated wing: the body velocity becomes (U, 0, 0).
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  ASSERT_TRUE((R * V - Eigen::Vector3d(U, 0, 0)).norm() < 1e-12);
+  SurfaceMesh turned = mesh;
+  for (auto& v : turned.vertices) v = R * v;
+  const PanelSolver direct(turned, WakeModel::BodyAxis);
+  const Eigen::Vector3d Vr(U, 0, 0);
+  const auto Fr = direct.motionLoads(direct.steadyMotion(Vr, zero, zero), Vr, zero, rho, zero);
+  const Eigen::Vector3d force = R.transpose() * Fr.head<3>(), moment = R.transpose() * Fr.tail<3>();
+  std::printf("onset wake Z %.6f, rotated wing %.6f, planar wake %.6f\n", Fo[2], force.z(), Fp[2]);
+  EXPECT_LT((Fo.head<3>() - force).norm(), 2e-4 * force.norm());
+  EXPECT_LT((Fo.tail<3>() - moment).norm(), 2e-4 * force.norm());
+  EXPECT_GT((Fo.head<3>() - Fp.head<3>()).norm(), 2e-3 * force.norm());  // the update did something
+  // The traced wake of a translation is one straight line along the onset flow.
+  const auto strips = onset.wakeGeometry(V, zero, zero);
+  ASSERT_FALSE(strips.empty());
+  const Eigen::Vector3d d = (strips[0].a.back() - strips[0].a.front()).normalized();
+  EXPECT_LT((d + V.normalized()).norm(), 1e-12);
+}

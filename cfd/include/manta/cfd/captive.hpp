@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "manta/cfd/mesh.hpp"
+#include "manta/cfd/panel_method.hpp"
 #include "manta/coefficients/database.hpp"
 #include "manta/coefficients/extraction.hpp"
 
@@ -92,9 +93,10 @@ enum class DeflectionModel {
 struct PanelCaptiveOptions {
   MeshOptions mesh;
   DeflectionModel deflection = DeflectionModel::Linearised;
-  bool friction = true;            ///< skin friction and form drag (ITTC-1957, Hoerner form factors)
-  bool hullCrossFlow = true;       ///< hull viscous cross-flow strips (Hoerner C_dc, Allen & Perkins η)
-  bool appendageCrossFlow = true;  ///< nonlinear appendage normal force (cross-flow concept, plate C_Dc)
+  WakeModel wake = WakeModel::BodyAxis;  ///< where the trailing-edge wakes go (panel_method.hpp)
+  bool friction = true;                  ///< skin friction and form drag (ITTC-1957, Hoerner form factors)
+  bool hullCrossFlow = true;             ///< hull viscous cross-flow strips (Hoerner C_dc, Allen & Perkins η)
+  bool appendageCrossFlow = true;        ///< nonlinear appendage normal force (cross-flow concept, plate C_Dc)
   void validate() const { mesh.validate(); }
 };
 

@@ -9,13 +9,23 @@
 // potentials (∂φ/∂n = n_j, the generalised normal) that give the added-mass matrix
 // m_ij = −ρ ∮ φ_j n_i dS.
 //
-// Lifting surfaces: every marked trailing edge sheds a flat wake of constant doublet
-// strength Δφ = φ_upper − φ_lower (the Morino Kutta condition), carried straight aft along
-// the body x axis for 50 body lengths. Aligning the wake with the body axis rather than
-// with each onset flow is the linearisation that lets one factorisation serve every
-// drift, incidence and rotation; it is exact at zero incidence and its error is second
-// order in the flow angle. Loads on wings come from surface pressure; lift and induced drag
-// also from the Trefftz plane.
+// Lifting surfaces: every marked trailing edge sheds a wake of constant doublet strength
+// Δφ = φ_upper − φ_lower along the span (the Morino Kutta condition), a sheet of strips that
+// reaches 50 body lengths downstream. By default (WakeModel::BodyAxis) the wakes run straight
+// aft along the body axis for every onset flow: the planar wake of linear theory, whose error
+// is second order in the flow angle for a free wake, and one LU serves every drift,
+// incidence and rotation. WakeModel::OnsetFlow carries each run's wakes along its own onset
+// flow instead: every trailing-edge vertex is traced along the relative velocity
+// −V_B(x) = −(V + Ω × x), a straight line in drift and incidence and an arc about the pivot
+// on a rotating arm; a path that starts on the hull (a wing root) is projected onto it so the
+// sheet stays attached. The moved wakes change only the Kutta columns of the matrix, a
+// rank-m update (m trailing-edge segments), so the solve reuses the single LU through the
+// Woodbury identity (Golub & Van Loan, Matrix Computations, 4th ed., §2.1.4).
+//
+// Where a wake sheet is attached to the surface (a wing root's wake along the hull) the
+// surface potential jumps by Δφ across it; surface gradients are taken one-sided there
+// (see cutStencils in the .cpp). Loads on wings come from surface pressure; lift and induced
+// drag also from the Trefftz plane.
 //
 // Wing roots on a hull: with conforming roots (the default mesh) the hull is cut along each
 // root and shares its vertices with the wing, so hull and appendages form one watertight
@@ -38,18 +48,34 @@ struct TriangleInfluence {
 TriangleInfluence triangleInfluence(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                     const Eigen::Vector3d& c);
 
+/// Where the trailing-edge wakes go in a steady motion (see above).
+enum class WakeModel {
+  BodyAxis,   ///< straight aft along −x for every run (planar wake of linear theory; default)
+  OnsetFlow,  ///< along each run's onset flow, through a low-rank update of the one LU
+};
+
 /// The factorised boundary-element system of one (undeflected) geometry.
 class PanelSolver {
  public:
-  explicit PanelSolver(const SurfaceMesh& mesh);
+  explicit PanelSolver(const SurfaceMesh& mesh, WakeModel wake = WakeModel::BodyAxis);
   ~PanelSolver();
   PanelSolver(PanelSolver&&) noexcept;
 
   int panelCount() const;
   const SurfaceMesh& mesh() const;  ///< the solver's own copy; panel i of the solver is panel i here (hull only)
 
-  /// Surface potential for prescribed normal derivatives ∂φ/∂n at the panels.
+  /// Surface potential for prescribed normal derivatives ∂φ/∂n at the panels (wakes along
+  /// the body axis).
   Eigen::VectorXd solve(const Eigen::VectorXd& dphidn) const;
+
+  /// The wakes of a steady motion (V, Ω about `origin`) under the solver's WakeModel: per
+  /// trailing-edge segment the two traced edges of its strip, from the trailing edge
+  /// downstream [m]. Exposed for checks and plots.
+  struct WakeStrip {
+    std::vector<Eigen::Vector3d> a, b;
+  };
+  std::vector<WakeStrip> wakeGeometry(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
+                                      const Eigen::Vector3d& origin) const;
 
   /// Perturbation potential and surface velocity for a body at rest in a uniform onset flow
   /// V [m/s] (body axes) or, equivalently, moving with -V.
