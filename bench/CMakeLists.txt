@@ -5,3 +5,7 @@ target_compile_definitions(manta_bench PRIVATE MANTA_SOURCE_DIR="${PROJECT_SOURC
 # Geometry and panel-method speed (issues 3 and 4).
 add_executable(manta_geometry_bench geometry_bench.cpp)
 target_link_libraries(manta_geometry_bench PRIVATE manta_cfd benchmark::benchmark)
+
+# Panel-count convergence of the AFF-8 seed matrix (prints the doubling table of docs/panel_method.md).
+add_executable(manta_panel_convergence panel_convergence.cpp)
+target_link_libraries(manta_panel_convergence PRIVATE manta_cfd)

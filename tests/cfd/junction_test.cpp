@@ -78,8 +78,8 @@ TEST(Junction, CruciformTailLoadsConverge) {
 }
 
 // SUBOFF AFF-8 through the captive-test interface: the principal load of every kind of test
-// changes by less than 3.5 % when the panel count doubles (1,700 -> 3,300 panels; the
-// changes from 3,300 to 6,700 panels are below 2 %, docs/panel_method.md), ±β and ±δ give
+// changes by less than 2.5 % when the panel count doubles (1,700 -> 3,300 panels: at most
+// 1.8 % here; from 3,300 to 6,700 panels at most 1 %, docs/panel_method.md), ±β and ±δ give
 // mirrored loads, and the linearised deflection stays within 6 % of re-meshing the surface.
 TEST(Junction, Aff8CaptiveTestsConvergeAndMirror) {
   const Vehicle v = suboffPreset("AFF-8");
@@ -113,7 +113,7 @@ TEST(Junction, Aff8CaptiveTestsConvergeAndMirror) {
   for (const auto& k : cases) {
     const auto ra = a->run(k.c), rb = b->run(k.c);
     for (int i : k.loads)
-      EXPECT_LT(std::abs(ra.prime[i] - rb.prime[i]), 0.035 * std::abs(rb.prime[i]))
+      EXPECT_LT(std::abs(ra.prime[i] - rb.prime[i]), 0.025 * std::abs(rb.prime[i]))
           << k.c.test << " load " << i << ": " << ra.prime[i] << " vs " << rb.prime[i];
   }
   CaptiveCondition p{"drift", 3.0}, m{"drift", 3.0};
