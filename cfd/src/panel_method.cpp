@@ -90,6 +90,7 @@ struct PanelSolver::Impl {
       Eigen::Vector3d v[4], centre, areaVector;
       double size;
     };
+    if (a.size() != b.size()) throw std::logic_error("panel method: the two edges of a wake strip differ in length");
     std::vector<Quad> quads;
     for (std::size_t k = 0; k + 1 < a.size(); ++k) {
       Quad q{{a[k], b[k], b[k + 1], a[k + 1]}, {}, {}, 0};
@@ -140,26 +141,37 @@ struct PanelSolver::Impl {
     return true;
   }
 
+  // Step lengths of the wake paths of a strip whose trailing edge is at x0: fine (L/100) while
+  // the hull is still below, then coarse (L/8) up to 1.5 body lengths. Both edges of a strip
+  // take the same sequence, so their points pair up into quads.
+  std::vector<double> wakeSteps(double x0) const {
+    const double fine = extent / 100, coarse = extent / 8;
+    std::vector<double> h;
+    double travelled = 0;
+    while (travelled < 1.5 * extent) {
+      h.push_back(!hullX.empty() && x0 - travelled - fine > hullX.front() ? fine : coarse);
+      travelled += h.back();
+    }
+    return h;
+  }
+
   // Path of a trailing-edge vertex along the relative flow −(V + Ω × (x − origin)) (midpoint
-  // steps, fine along the hull, then one straight segment 50 body lengths long). A path that
+  // steps of the given lengths, then one straight segment 50 body lengths long). A path that
   // starts on the hull (a wing root) is kept on it, radially projected, so the sheet stays
   // attached to the hull; others are only kept out of it. `moved` is set when the path
   // differs from the straight line along the onset flow at the vertex.
   std::vector<Eigen::Vector3d> trace(const Eigen::Vector3d& p0, const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
-                                     const Eigen::Vector3d& origin, bool& moved) const {
+                                     const Eigen::Vector3d& origin, const std::vector<double>& steps,
+                                     bool& moved) const {
     auto direction = [&](const Eigen::Vector3d& x) { return (-(V + Omega.cross(x - origin))).normalized(); };
     double R0, slope;
     const bool onHull = hullRadius(p0.x(), R0, slope) && std::abs(std::hypot(p0.y(), p0.z()) - R0) < 1e-6 * extent;
-    const double fine = extent / 100, coarse = extent / 8;
     std::vector<Eigen::Vector3d> path{p0};
     Eigen::Vector3d p = p0;
-    double travelled = 0, R;
-    while (travelled < 1.5 * extent) {
-      const double h = hullRadius(p.x() - fine, R, slope) ? fine : coarse;
-      p += h * direction(p + 0.5 * h * direction(p));
+    for (double h : steps) {
+      p += h * direction(p + 0.5 * h * direction(p));  // midpoint rule
       keepOutOfHull(p, onHull);
       path.push_back(p);
-      travelled += h;
     }
     const Eigen::Vector3d straight = -(V + Omega.cross(p0 - origin)).normalized();
     for (const auto& q : path) moved = moved || ((q - p0) - (q - p0).dot(straight) * straight).norm() > 1e-9 * extent;
@@ -184,8 +196,9 @@ struct PanelSolver::Impl {
         s.b = {w.b, w.b + d};
       } else {
         bool moved = false;
-        s.a = trace(w.a, V, Omega, origin, moved);
-        s.b = trace(w.b, V, Omega, origin, moved);
+        const auto steps = wakeSteps(0.5 * (w.a.x() + w.b.x()));
+        s.a = trace(w.a, V, Omega, origin, steps, moved);
+        s.b = trace(w.b, V, Omega, origin, steps, moved);
         // Without rotation and without the hull in the way the path is one straight line.
         if (!rotating && !moved) s.a = {s.a.front(), s.a.back()}, s.b = {s.b.front(), s.b.back()};
       }
