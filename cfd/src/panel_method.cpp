@@ -73,7 +73,7 @@ struct PanelSolver::Impl {
     int sheet;  // index of the trailing edge (one wing's sheet of strips)
   };
   std::vector<Wake> wakes;
-  WakeModel wakeModel = WakeModel::OnsetFlow;
+  WakeModel wakeModel = WakeModel::BodyAxis;
   double extent = 1;         // diagonal of the body's bounding box [m]
   Eigen::MatrixXd wakeBase;  // N × m: doublet influence of each body-axis wake strip (unit Δφ)
   // Hull of revolution about the x axis as stations (x, radius), sorted by x, for keeping
