@@ -194,12 +194,17 @@ Case toCase(const CommonArgs& a, const std::string& type) {
 
 }  // namespace
 
+// Fingerprint of a vehicle file's text (geometry and reference), which identifies a campaign.
+static std::string vehicleFingerprint(const std::string& vehicleFile) {
+  std::ifstream in(vehicleFile);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return manta::coefficients::fingerprint(text);
+}
+
 // The campaign of a panel-solver batch in the database: the vehicle file's text (geometry and
 // reference) and every solver setting that changes the results.
 static std::int64_t panelCampaign(manta::coefficients::Database& db, const std::string& vehicleFile,
                                   const manta::cfd::VehicleFile& vf, const manta::cfd::PanelCaptiveOptions& opt) {
-  std::ifstream vin(vehicleFile);
-  const std::string vehicleText((std::istreambuf_iterator<char>(vin)), std::istreambuf_iterator<char>());
   const auto& m = opt.mesh;
   const std::string settings = fmt::format(
       "panel; mesh {} {} {} {} conforming={}; deflection={}; wake={}; friction={} hull_crossflow={} "
@@ -208,14 +213,12 @@ static std::int64_t panelCampaign(manta::coefficients::Database& db, const std::
       opt.deflection == manta::cfd::DeflectionModel::Geometry ? "geometry" : "linearised",
       opt.wake == manta::cfd::WakeModel::OnsetFlow ? "onset" : "body", opt.friction, opt.hullCrossFlow,
       opt.appendageCrossFlow, vf.reference.rho, vf.reference.nu, vf.reference.length, vf.reference.originAftOfNose);
-  return db.campaign(vf.vehicle.name, manta::coefficients::fingerprint(vehicleText), "panel", settings);
+  return db.campaign(vf.vehicle.name, vehicleFingerprint(vehicleFile), "panel", settings);
 }
 
 static std::int64_t foamCampaign(manta::coefficients::Database& db, const std::string& vehicleFile,
                                  const manta::cfd::VehicleFile& vf, const manta::cfd::OpenFoamOptions& o,
                                  int stlPanels) {
-  std::ifstream vin(vehicleFile);
-  const std::string vehicleText((std::istreambuf_iterator<char>(vin)), std::istreambuf_iterator<char>());
   const auto& m = o.mesh;
   const std::string settings = fmt::format(
       "openfoam v1912; mesh {} (cell {} D, hull ({} {}), appendages ({} {}), features {}, boxes {} {}, layers {} "
@@ -224,7 +227,7 @@ static std::int64_t foamCampaign(manta::coefficients::Database& db, const std::s
       m.featureLevel, m.nearLevel, m.wakeLevel, m.layers, m.firstLayerYPlus, m.expansion, stlPanels,
       o.turbulent ? "kOmegaSST wall functions" : "laminar", o.iterations, o.window, o.turbulenceIntensity,
       o.viscosityRatio, vf.reference.rho, vf.reference.nu, vf.reference.length, vf.reference.originAftOfNose);
-  return db.campaign(vf.vehicle.name, manta::coefficients::fingerprint(vehicleText), "openfoam", settings);
+  return db.campaign(vf.vehicle.name, vehicleFingerprint(vehicleFile), "openfoam", settings);
 }
 
 // The simulator-ready set: the vehicle file's base set on its reference, with the fits and the

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -120,20 +121,19 @@ struct PanelSolver::Impl {
     return out;
   }
 
-  // Radius of the hull of revolution at x and its slope dR/dx; false outside the hull.
-  bool hullRadius(double x, double& R, double& slope) const {
+  // Radius of the hull of revolution at x; false outside the hull.
+  bool hullRadius(double x, double& R) const {
     if (hullX.size() < 2 || x <= hullX.front() || x >= hullX.back()) return false;
     const auto hi = std::upper_bound(hullX.begin(), hullX.end(), x) - hullX.begin();
-    slope = (hullR[hi] - hullR[hi - 1]) / (hullX[hi] - hullX[hi - 1]);
-    R = hullR[hi - 1] + slope * (x - hullX[hi - 1]);
+    R = hullR[hi - 1] + (hullR[hi] - hullR[hi - 1]) * (x - hullX[hi - 1]) / (hullX[hi] - hullX[hi - 1]);
     return true;
   }
 
   // A point moved radially onto the hull's surface if it lies inside (or always, `attach`);
   // true if it was moved.
   bool keepOutOfHull(Eigen::Vector3d& p, bool attach) const {
-    double R, slope;
-    if (!hullRadius(p.x(), R, slope)) return false;
+    double R;
+    if (!hullRadius(p.x(), R)) return false;
     const double rho = std::hypot(p.y(), p.z());
     if ((rho >= R && !attach) || rho < 1e-12 * extent) return false;
     p.y() *= R / rho;
@@ -164,8 +164,8 @@ struct PanelSolver::Impl {
                                      const Eigen::Vector3d& origin, const std::vector<double>& steps,
                                      bool& moved) const {
     auto direction = [&](const Eigen::Vector3d& x) { return (-(V + Omega.cross(x - origin))).normalized(); };
-    double R0, slope;
-    const bool onHull = hullRadius(p0.x(), R0, slope) && std::abs(std::hypot(p0.y(), p0.z()) - R0) < 1e-6 * extent;
+    double R0;
+    const bool onHull = hullRadius(p0.x(), R0) && std::abs(std::hypot(p0.y(), p0.z()) - R0) < 1e-6 * extent;
     std::vector<Eigen::Vector3d> path{p0};
     Eigen::Vector3d p = p0;
     for (double h : steps) {
@@ -179,33 +179,32 @@ struct PanelSolver::Impl {
     return path;
   }
 
-  // The wake strips of a steady motion; `aligned` is false when they are the body-axis ones
-  // (WakeModel::BodyAxis, or a motion straight ahead without rotation).
-  std::vector<PanelSolver::WakeStrip> wakeStrips(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
-                                                 const Eigen::Vector3d& origin, bool& aligned) const {
+  // Whether a steady motion moves the wakes off the body axis: WakeModel::OnsetFlow and a
+  // motion other than straight ahead without rotation.
+  bool alignsWakes(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega) const {
     const double U = V.norm();
-    const bool rotating = Omega.norm() * extent > 1e-12 * U;
-    aligned =
-        wakeModel == WakeModel::OnsetFlow && U > 0 && (rotating || V.x() <= 0 || std::hypot(V.y(), V.z()) > 1e-12 * U);
+    return wakeModel == WakeModel::OnsetFlow && !wakes.empty() && U > 0 &&
+           (Omega.norm() * extent > 1e-12 * U || V.x() <= 0 || std::hypot(V.y(), V.z()) > 1e-12 * U);
+  }
+
+  // The wake strips carried along the onset flow of a steady motion.
+  std::vector<PanelSolver::WakeStrip> onsetWakeStrips(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
+                                                      const Eigen::Vector3d& origin) const {
+    const bool rotating = Omega.norm() * extent > 1e-12 * V.norm();
     std::vector<PanelSolver::WakeStrip> strips;
     for (const auto& w : wakes) {
       PanelSolver::WakeStrip s;
-      if (!aligned) {
-        const Eigen::Vector3d d(-50.0 * extent, 0, 0);
-        s.a = {w.a, w.a + d};
-        s.b = {w.b, w.b + d};
-      } else {
-        bool moved = false;
-        const auto steps = wakeSteps(0.5 * (w.a.x() + w.b.x()));
-        s.a = trace(w.a, V, Omega, origin, steps, moved);
-        s.b = trace(w.b, V, Omega, origin, steps, moved);
-        // Without rotation and without the hull in the way the path is one straight line.
-        if (!rotating && !moved) s.a = {s.a.front(), s.a.back()}, s.b = {s.b.front(), s.b.back()};
-      }
+      bool moved = false;
+      const auto steps = wakeSteps(0.5 * (w.a.x() + w.b.x()));
+      s.a = trace(w.a, V, Omega, origin, steps, moved);
+      s.b = trace(w.b, V, Omega, origin, steps, moved);
+      // Without rotation and without the hull in the way the path is one straight line.
+      if (!rotating && !moved) s.a = {s.a.front(), s.a.back()}, s.b = {s.b.front(), s.b.back()};
       strips.push_back(std::move(s));
     }
     return strips;
   }
+  std::vector<PanelSolver::WakeStrip> bodyAxisStrips;  // straight aft along −x, built once
 
   // F = −∮ p n dS and its moment about `origin`, p(i) the pressure p − p∞ on panel i.
   template <class Pressure>
@@ -221,8 +220,10 @@ struct PanelSolver::Impl {
   }
 
   // Tangential gradient from the neighbours `nb` of panel i: weighted least squares
-  // g = argmin Σ w (Δφ − g·Δx)², w = 1/|Δx|², in a tangent basis (3 × |nb|).
-  Eigen::Matrix<double, 3, Eigen::Dynamic> leastSquaresGradient(int i, const std::vector<int>& nb) const {
+  // g = argmin Σ w (Δφ − g·Δx)², w = 1/|Δx|², in a tangent basis (3 × |nb|). Empty when the
+  // neighbours do not span the tangent plane (det Σ w ΔxΔxᵀ of the unit directions < minSpan).
+  std::optional<Eigen::Matrix<double, 3, Eigen::Dynamic>> leastSquaresGradient(int i, const std::vector<int>& nb,
+                                                                               double minSpan = 0) const {
     const Eigen::Vector3d n = normal[i];
     const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
     const int m = int(nb.size());
@@ -235,6 +236,7 @@ struct PanelSolver::Impl {
       w[k] = 1.0 / d.squaredNorm();
     }
     const Eigen::Matrix2d XtWX = X.transpose() * w.asDiagonal() * X;
+    if (minSpan > 0 && (m < 2 || XtWX.determinant() < minSpan)) return std::nullopt;
     const Eigen::MatrixXd G2 = XtWX.ldlt().solve(X.transpose() * w.asDiagonal());  // 2×m
     Eigen::Matrix<double, 3, 2> T;
     T.col(0) = t1;
@@ -262,14 +264,8 @@ struct PanelSolver::Impl {
       for (int j : neighbours[i])
         if (((W.row(j) - W.row(i)).cwiseAbs().maxCoeff()) <= 0.3) kept.push_back(j);
       if (kept.size() == neighbours[i].size()) continue;
-      Eigen::Matrix2d XtX = Eigen::Matrix2d::Zero();
-      const Eigen::Vector3d t1 = normal[i].unitOrthogonal(), t2 = normal[i].cross(t1);
-      for (int j : kept) {
-        const Eigen::Vector2d d((centroid[j] - centroid[i]).dot(t1), (centroid[j] - centroid[i]).dot(t2));
-        XtX += d * d.transpose() / d.squaredNorm();
-      }
-      if (kept.size() < 2 || XtX.determinant() < 1e-3) continue;  // too few left: keep the full stencil
-      out.emplace(i, std::make_pair(kept, leastSquaresGradient(i, kept)));
+      auto G = leastSquaresGradient(i, kept, 1e-3);
+      if (G) out.emplace(i, std::make_pair(std::move(kept), std::move(*G)));  // else too few left: full stencil
     }
     return out;
   }
@@ -372,7 +368,8 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh, WakeModel wake) : impl_(std::m
   I.wakeBase.resize(N, int(I.wakes.size()));
   for (int j = 0; j < int(I.wakes.size()); ++j) {
     const auto& w = I.wakes[j];
-    I.wakeBase.col(j) = I.stripInfluence({w.a, w.a + downstream}, {w.b, w.b + downstream}, w.normal);
+    I.bodyAxisStrips.push_back({{w.a, w.a + downstream}, {w.b, w.b + downstream}});
+    I.wakeBase.col(j) = I.stripInfluence(I.bodyAxisStrips[j].a, I.bodyAxisStrips[j].b, w.normal);
     // φ(P) gains ∫ Δφ ∂/∂n_w (1/4πr) dS over the wake, Δφ = φ_upper − φ_lower.
     A.col(w.upper) -= I.wakeBase.col(j);
     A.col(w.lower) += I.wakeBase.col(j);
@@ -415,7 +412,7 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh, WakeModel wake) : impl_(std::m
         if (sharesOrdinaryVertex) nb.insert(j);
       }
     I.neighbours[i].assign(nb.begin(), nb.end());
-    I.gradient[i] = I.leastSquaresGradient(i, I.neighbours[i]);
+    I.gradient[i] = I.leastSquaresGradient(i, I.neighbours[i]).value();
   }
   I.baseStencils = I.cutStencils(I.wakeBase);
 }
@@ -466,10 +463,10 @@ PanelSolver::FlowSolution PanelSolver::steadyMotion(const Eigen::Vector3d& V, co
   }
   FlowSolution f;
   f.phi = solve(sigma);
-  bool aligned = false;
+  const bool aligned = I.alignsWakes(V, Omega);
   Impl::Stencils stencils;
-  const auto strips = I.wakes.empty() ? std::vector<WakeStrip>{} : I.wakeStrips(V, Omega, origin, aligned);
   if (aligned) {
+    const auto strips = I.onsetWakeStrips(V, Omega, origin);
     // The moved wakes replace the Kutta columns: A' = A + ΔC K with ΔC = W_body − W_moved
     // (N × m) and K the m × N map φ ↦ Δφ = φ_upper − φ_lower. Woodbury:
     // A'⁻¹b = x₀ − Z (I + K Z)⁻¹ K x₀ with x₀ = A⁻¹b and Z = A⁻¹ΔC (m extra solves).
@@ -507,8 +504,7 @@ Eigen::Matrix<double, 6, 1> PanelSolver::motionLoads(const FlowSolution& flow, c
 
 std::vector<PanelSolver::WakeStrip> PanelSolver::wakeGeometry(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
                                                               const Eigen::Vector3d& origin) const {
-  bool aligned = false;
-  return impl_->wakeStrips(V, Omega, origin, aligned);
+  return impl_->alignsWakes(V, Omega) ? impl_->onsetWakeStrips(V, Omega, origin) : impl_->bodyAxisStrips;
 }
 
 std::vector<Eigen::Vector3d> PanelSolver::normals() const { return impl_->normal; }
