@@ -205,7 +205,7 @@ static std::string vehicleFingerprint(const std::string& vehicleFile) {
 // The embedded solver's viscous corrections a user switched off (--without a,b,...).
 static const std::vector<std::string> kCorrections = {"friction",  "hull-crossflow",    "appendage-crossflow",
                                                       "hull-lift", "hopkins-crossflow", "boundary-layer",
-                                                      "tail-wake"};
+                                                      "tail-wake", "section-lift"};
 static void switchOff(manta::cfd::PanelCaptiveOptions& opt, const std::vector<std::string>& without) {
   for (const auto& w : without) {
     if (w == "friction") opt.friction = false;
@@ -215,12 +215,13 @@ static void switchOff(manta::cfd::PanelCaptiveOptions& opt, const std::vector<st
     if (w == "hopkins-crossflow") opt.hopkinsCrossFlow = false;
     if (w == "boundary-layer") opt.appendageBoundaryLayer = false;
     if (w == "tail-wake") opt.tailInHullWake = false;
+    if (w == "section-lift") opt.viscousSectionLift = false;
   }
 }
 static void addWithout(CLI::App* sub, std::vector<std::string>& without) {
   sub->add_option("--without", without,
                   "embedded solver: corrections to switch off (friction, hull-crossflow, appendage-crossflow, "
-                  "hull-lift, hopkins-crossflow, boundary-layer, tail-wake)")
+                  "hull-lift, hopkins-crossflow, boundary-layer, tail-wake, section-lift)")
       ->delimiter(',')
       ->check(CLI::IsMember(kCorrections));
 }
@@ -249,13 +250,14 @@ static std::int64_t panelCampaign(manta::coefficients::Database& db, const std::
   const auto& m = opt.mesh;
   const std::string settings = fmt::format(
       "panel; mesh {} {} {} {} conforming={}; deflection={}; wake={}; friction={} hull_crossflow={} "
-      "appendage_crossflow={} hull_lift={} hopkins_crossflow={} appendage_bl={} tail_wake={}; rho={} nu={} L={} "
+      "appendage_crossflow={} hull_lift={} hopkins_crossflow={} appendage_bl={} tail_wake={} section_lift={}; rho={} "
+      "nu={} L={} "
       "origin={}",
       m.hullAxial, m.hullCircumferential, m.wingChordwise, m.wingSpanwise, m.conformingRoots,
       opt.deflection == manta::cfd::DeflectionModel::Geometry ? "geometry" : "linearised",
       opt.wake == manta::cfd::WakeModel::OnsetFlow ? "onset" : "body", opt.friction, opt.hullCrossFlow,
       opt.appendageCrossFlow, opt.hullViscousLift, opt.hopkinsCrossFlow, opt.appendageBoundaryLayer, opt.tailInHullWake,
-      vf.reference.rho, vf.reference.nu, vf.reference.length, vf.reference.originAftOfNose);
+      opt.viscousSectionLift, vf.reference.rho, vf.reference.nu, vf.reference.length, vf.reference.originAftOfNose);
   return db.campaign(vf.vehicle.name, vehicleFingerprint(vehicleFile), "panel", settings);
 }
 

@@ -17,10 +17,11 @@ import subprocess
 import sys
 import tempfile
 
-CORRECTIONS = ["friction", "hull-crossflow", "appendage-crossflow", "hull-lift", "boundary-layer", "tail-wake"]
+CORRECTIONS = ["friction", "hull-crossflow", "appendage-crossflow", "hull-lift", "boundary-layer", "tail-wake",
+               "section-lift"]
 LINEAR = ["Yv", "Nv", "Zw", "Mw", "Yr", "Nr", "Zq", "Mq", "Ydr", "Ndr", "Zds", "Mds", "Kv", "Kdr", "Xuu"]
 COLUMNS = [("potential", []), ("+ hull lift", ["hull-lift"]), ("+ boundary layer", ["boundary-layer"]),
-           ("+ tail wake", ["tail-wake"]), ("+ cross-flow drag", ["hull-crossflow", "appendage-crossflow"]),
+           ("+ tail wake", ["tail-wake"]), ("+ section lift", ["section-lift"]), ("+ cross-flow drag", ["hull-crossflow", "appendage-crossflow"]),
            ("+ friction", ["friction"]), ("all", CORRECTIONS)]
 
 

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
     PanelCaptiveOptions o;
     o.mesh = MeshOptions::forPanelCount(v, std::atoi(argv[i]));
     o.friction = o.hullCrossFlow = o.appendageCrossFlow = o.hullViscousLift = o.appendageBoundaryLayer =
-        o.tailInHullWake = false;
+        o.tailInHullWake = o.viscousSectionLift = false;
     const auto t0 = std::chrono::steady_clock::now();
     auto s = makePanelCaptiveSolver(v, o, ref);
     CaptiveCondition tow{"straight", 3.0}, drift{"drift", 3.0}, incidence{"incidence", 3.0};

@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-POTENTIAL = "friction,hull-crossflow,appendage-crossflow,hull-lift,boundary-layer,tail-wake"
+POTENTIAL = "friction,hull-crossflow,appendage-crossflow,hull-lift,boundary-layer,tail-wake,section-lift"
 
 
 def sweep(manta, vehicle, panels, without, out):

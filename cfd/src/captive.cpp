@@ -72,7 +72,8 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     if (linearised && deflected) normals = deflectedNormals(*entry.solver, c);
     const auto* bc = normals.empty() ? nullptr : &normals;
     const std::vector<double>* scale = options_.appendageBoundaryLayer ? &boundaryLayerScale(entry, c.speed) : nullptr;
-    const auto flow = entry.solver->steadyMotion(V, Omega, origin, bc);
+    const std::vector<double>* kappa = options_.viscousSectionLift ? &circulationScale(entry) : nullptr;
+    const auto flow = entry.solver->steadyMotion(V, Omega, origin, bc, kappa);
     r.loads = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, scale);
     // Fins in the separated afterbody flow: their cross-flow share without the body's upwash. The
     // share is the fins' loads in this run less those in the axial flow alone (same deflections and
@@ -84,7 +85,7 @@ class PanelCaptiveSolver final : public CaptiveSolver {
         if (scale)
           for (std::size_t i = 0; i < w.size(); ++i) w[i] *= (*scale)[i];
         const Eigen::Vector3d Vaxial(V.x(), 0, 0), roll(Omega.x(), 0, 0);
-        const auto axial = entry.solver->steadyMotion(Vaxial, roll, origin, bc);
+        const auto axial = entry.solver->steadyMotion(Vaxial, roll, origin, bc, kappa);
         r.loads += entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, &w) -
                    entry.solver->motionLoads(axial, Vaxial, roll, ref_.rho, origin, bc, &w);
       }
@@ -128,7 +129,21 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     std::unique_ptr<PanelSolver> solver;
     std::map<double, std::vector<double>> boundaryLayerScale;  ///< per speed: per solver panel
     std::optional<std::vector<double>> wakeWeights;            ///< per panel, on fins aft of ξ0
+    std::optional<std::vector<double>> circulationScale;       ///< per trailing edge of the mesh
   };
+  // Per trailing edge of the mesh: the viscous circulation factor of the wing that sheds it.
+  const std::vector<double>& circulationScale(Entry& e) const {
+    if (e.circulationScale) return *e.circulationScale;
+    std::vector<double> kappa;
+    for (const auto& te : e.solver->mesh().trailingEdges) {
+      double k = 1;
+      for (const auto& w : e.vehicle.wings)
+        if (w.name == te.part) k = viscousCirculationFactor(w, *e.vehicle.hull);
+      kappa.push_back(k);
+    }
+    e.circulationScale = std::move(kappa);
+    return *e.circulationScale;
+  }
   // Per solver panel: (1/K_W(B) − 1)(1 + τ)²/K_W(B) on the panels of each fin whose root mid-chord
   // lies aft of ξ0 (τ = hull radius there / tip radius), 0 elsewhere; empty when no fin qualifies.
   const std::vector<double>& wakeWeights(Entry& e) const {
@@ -212,7 +227,7 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     const auto key = std::make_tuple(dr, ds, db);
     auto it = cache_.find(key);
     if (it != cache_.end()) return it->second;
-    Entry e{deflect(vehicle_, dr, ds, db), nullptr, {}, std::nullopt};
+    Entry e{deflect(vehicle_, dr, ds, db), nullptr, {}, std::nullopt, std::nullopt};
     e.solver = std::make_unique<PanelSolver>(buildMesh(e.vehicle, options_.mesh), options_.wake);
     return cache_.emplace(key, std::move(e)).first->second;
   }

@@ -448,11 +448,14 @@ PanelSolver::FlowSolution PanelSolver::uniformFlow(const Eigen::Vector3d& V) con
 
 PanelSolver::FlowSolution PanelSolver::steadyMotion(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega,
                                                     const Eigen::Vector3d& origin,
-                                                    const std::vector<Eigen::Vector3d>* normals) const {
+                                                    const std::vector<Eigen::Vector3d>* normals,
+                                                    const std::vector<double>* circulationScale) const {
   const auto& I = *impl_;
   const int N = panelCount();
   if (normals && int(normals->size()) != N)
     throw std::invalid_argument("steadyMotion: one boundary-condition normal per panel required");
+  if (circulationScale && circulationScale->size() != I.mesh.trailingEdges.size())
+    throw std::invalid_argument("steadyMotion: one circulation factor per trailing edge required");
   Eigen::VectorXd sigma(N);
   std::vector<Eigen::Vector3d> VB(N);
   for (int i = 0; i < N; ++i) {
@@ -465,13 +468,14 @@ PanelSolver::FlowSolution PanelSolver::steadyMotion(const Eigen::Vector3d& V, co
   f.phi = solve(sigma);
   const bool aligned = I.alignsWakes(V, Omega);
   Impl::Stencils stencils;
+  const int m = int(I.wakes.size());
+  Eigen::MatrixXd W;  // the moved wakes' influences (onset-flow wakes only)
   if (aligned) {
     const auto strips = I.onsetWakeStrips(V, Omega, origin);
     // The moved wakes replace the Kutta columns: A' = A + ΔC K with ΔC = W_body − W_moved
     // (N × m) and K the m × N map φ ↦ Δφ = φ_upper − φ_lower. Woodbury:
     // A'⁻¹b = x₀ − Z (I + K Z)⁻¹ K x₀ with x₀ = A⁻¹b and Z = A⁻¹ΔC (m extra solves).
-    const int m = int(I.wakes.size());
-    Eigen::MatrixXd W(N, m);
+    W.resize(N, m);
     for (int j = 0; j < m; ++j) W.col(j) = I.stripInfluence(strips[j].a, strips[j].b, I.wakes[j].normal);
     stencils = I.cutStencils(W);
     const Eigen::MatrixXd Z = I.lu.solve(I.wakeBase - W);
@@ -482,6 +486,16 @@ PanelSolver::FlowSolution PanelSolver::steadyMotion(const Eigen::Vector3d& V, co
       kx[j] = f.phi[I.wakes[j].upper] - f.phi[I.wakes[j].lower];
     }
     f.phi -= Z * capacitance.partialPivLu().solve(kx);
+  }
+  f.wakeStrength.resize(m);
+  for (int j = 0; j < m; ++j) f.wakeStrength[j] = f.phi[I.wakes[j].upper] - f.phi[I.wakes[j].lower];
+  // Reduced circulation: the wakes keep κ of their Kutta strengths and the body flow follows
+  // them, A_body φ = −S σ + W Δφ (A = A_body − W K; the trailing edge is no longer regular).
+  if (circulationScale && m > 0 &&
+      std::any_of(circulationScale->begin(), circulationScale->end(), [](double k) { return k != 1.0; })) {
+    for (int j = 0; j < m; ++j) f.wakeStrength[j] *= (*circulationScale)[I.wakes[j].sheet];
+    std::call_once(I.bodyOnlyFactorised, [&] { I.bodyOnlyLu.compute(I.bodyOnly); });
+    f.phi = I.bodyOnlyLu.solve(-(I.S * sigma) + (aligned ? W : I.wakeBase) * f.wakeStrength);
   }
   f.velocity.resize(N);
   f.cp.resize(N);
@@ -554,7 +568,10 @@ PanelSolver::Trefftz PanelSolver::trefftz(const FlowSolution& flow, double U, do
   };
   std::vector<Seg> segs;
   for (const auto& w : I.wakes) {
-    Seg sg{{w.a.y(), w.a.z()}, {w.b.y(), w.b.z()}, {w.normal.y(), w.normal.z()}, flow.phi[w.upper] - flow.phi[w.lower]};
+    const std::size_t j = segs.size();
+    const double gamma =
+        flow.wakeStrength.size() == int(I.wakes.size()) ? flow.wakeStrength[j] : flow.phi[w.upper] - flow.phi[w.lower];
+    Seg sg{{w.a.y(), w.a.z()}, {w.b.y(), w.b.z()}, {w.normal.y(), w.normal.z()}, gamma};
     sg.n.normalize();
     segs.push_back(sg);
   }

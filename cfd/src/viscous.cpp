@@ -191,6 +191,49 @@ double bodyUpwashFactor(double tau) {
   return 2 / M_PI * num / ((1 - tau) * (1 - tau));
 }
 
+double potentialSectionLiftSlope(double t) {
+  if (!(t >= 0 && t < 1)) throw std::invalid_argument("potentialSectionLiftSlope: t/c must lie in [0, 1)");
+  return 2 * M_PI * (1 + 4 / (3 * std::sqrt(3.0)) * t);
+}
+
+double wingLiftSlope(double A, double halfChordSweep, double a0) {
+  if (!(A > 0) || !(a0 > 0)) throw std::invalid_argument("wingLiftSlope: aspect ratio and section slope must be > 0");
+  const double kappa = a0 / (2 * M_PI), tl = std::tan(halfChordSweep);
+  return 2 * M_PI * A / (2 + std::sqrt(A * A / (kappa * kappa) * (1 + tl * tl) + 4));
+}
+
+double viscousCirculationFactor(double t, double A, double halfChordSweep) {
+  return wingLiftSlope(A, halfChordSweep, kViscousSectionLiftSlope) /
+         wingLiftSlope(A, halfChordSweep, potentialSectionLiftSlope(t));
+}
+
+double exposedRootRadius(const Wing& w, const HullProfile& hull) {
+  // The radial station whose mid-chord point lies on the hull: r = R_hull(s_LE(r) + c(r)/2).
+  auto inside = [&](double r) {
+    const double s = std::clamp(w.leadingEdgeAt(r) + 0.5 * w.chordAt(r), 0.0, hull.length());
+    return r < hull.radius(s);
+  };
+  double lo = w.rootRadius, hi = w.tipRadius();
+  if (!inside(lo)) return lo;  // the root station is already outside the hull
+  if (inside(hi)) return hi;   // the whole surface is inside (Vehicle::validate reports it)
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (inside(mid) ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double viscousCirculationFactor(const Wing& w, const HullProfile& hull) {
+  const double t = w.section.thickness;  // t/c of every section type (geometry.hpp)
+  const double r0 = exposedRootRadius(w, hull), b = w.tipRadius() - r0;
+  if (!(b > 0)) return 1.0;
+  const double c0 = w.chordAt(r0), area = 0.5 * (c0 + w.tipChord) * b;
+  const double A = 2 * b * b / area;
+  // Half-chord line: the leading edge's sweep less half the chord's taper per unit span.
+  const double halfChord = std::atan(std::tan(w.sweep) - 0.5 * (c0 - w.tipChord) / b);
+  return viscousCirculationFactor(t, A, halfChord);
+}
+
 double hopkinsSeparationStation(const HullProfile& hull) {
   const double L = hull.length();
   double sMax = 0, rMax = 0;

@@ -25,7 +25,7 @@ PanelCaptiveOptions potentialOnly(const MeshOptions& mesh) {
   PanelCaptiveOptions o;
   o.mesh = mesh;
   o.friction = o.hullCrossFlow = o.appendageCrossFlow = o.hullViscousLift = o.appendageBoundaryLayer =
-      o.tailInHullWake = false;
+      o.tailInHullWake = o.viscousSectionLift = false;
   return o;
 }
 

@@ -96,3 +96,44 @@ TEST(LiftingSurface, OnsetFlowWakeEqualsRotatedWing) {
   const Eigen::Vector3d d = (strips[0].a.back() - strips[0].a.front()).normalized();
   EXPECT_LT((d + V.normalized()).norm(), 1e-12);
 }
+
+// A reduced circulation (PanelSolver::steadyMotion, circulationScale): κ = 1 is the Kutta
+// solution itself; κ = 0 is the acyclic flow, which carries no force (d'Alembert), and in between
+// the lift follows κ (Kutta–Joukowski; the induced part is second order), exactly in the Trefftz
+// plane and, from the surface pressure, in the limit of refinement: the flow round the trailing
+// edge is singular, and the lift of the acyclic part falls with the panel size (0.113, 0.047,
+// 0.033 of the Kutta lift at 12², 24², 32² panels).
+TEST(LiftingSurface, ScaledCirculationScalesTheLift) {
+  const double alpha = 4 * M_PI / 180, rho = 1;
+  const Eigen::Vector3d V(std::cos(alpha), 0, std::sin(alpha)), zero = Eigen::Vector3d::Zero();
+  struct Lift {
+    double pressure, trefftz;
+  };
+  auto lift = [&](const PanelSolver& solver, double kappa) {
+    const std::vector<double> k{kappa};
+    const auto flow = solver.steadyMotion(V, zero, zero, nullptr, &k);
+    // Upward lift on a wing moving with w > 0.
+    return Lift{-solver.motionLoads(flow, V, zero, rho, zero)[2], solver.trefftz(flow, 1.0, rho).lift};
+  };
+  auto wing = [](int n) {
+    return isolatedWingMesh(
+        4.0, [](double) { return 1.0; }, 0.0, sectionFromName("naca0012"), n, n);
+  };
+  const PanelSolver coarse(wing(12)), fine(wing(24));
+  const std::vector<double> one{1.0}, none;
+  const auto kutta = coarse.steadyMotion(V, zero, zero), same = coarse.steadyMotion(V, zero, zero, nullptr, &one);
+  EXPECT_LT((kutta.phi - same.phi).norm(), 1e-14 * kutta.phi.norm());
+  EXPECT_THROW(coarse.steadyMotion(V, zero, zero, nullptr, &none), std::invalid_argument);
+  const Lift c1 = lift(coarse, 1.0), c8 = lift(coarse, 0.8), c0 = lift(coarse, 0.0);
+  const Lift f1 = lift(fine, 1.0), f8 = lift(fine, 0.8), f0 = lift(fine, 0.0);
+  std::printf("lift ratio to Kutta, 12² / 24² panels: κ = 0.8 %.4f / %.4f, κ = 0 %.4f / %.4f\n",
+              c8.pressure / c1.pressure, f8.pressure / f1.pressure, c0.pressure / c1.pressure,
+              f0.pressure / f1.pressure);
+  EXPECT_GT(c1.pressure, 0.0);
+  EXPECT_NEAR(c0.trefftz, 0.0, 1e-12);
+  EXPECT_NEAR(c8.trefftz / c1.trefftz, 0.8, 1e-12);
+  EXPECT_LT(std::abs(f0.pressure), 0.06 * f1.pressure);
+  EXPECT_LT(std::abs(f0.pressure / f1.pressure), 0.5 * std::abs(c0.pressure / c1.pressure));
+  EXPECT_TRUE(manta::test::relNear(f8.pressure / f1.pressure, 0.8, 0.015));
+  EXPECT_LT(std::abs(f8.pressure / f1.pressure - 0.8), 0.6 * std::abs(c8.pressure / c1.pressure - 0.8));
+}

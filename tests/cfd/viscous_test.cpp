@@ -204,3 +204,40 @@ TEST(Viscous, BodyUpwashFactorOfPittsNielsenKaattari) {
   for (double t = 0.05; t < 0.99; t += 0.05) EXPECT_GT(bodyUpwashFactor(t + 0.01), bodyUpwashFactor(t));
   EXPECT_THROW(bodyUpwashFactor(1.0), std::invalid_argument);
 }
+
+// The viscous lift-slope model: the Joukowski section slope, the Polhamus (DATCOM 4.1.3.2-a)
+// wing slope in its limits and equal to Helmbold's for a thin unswept section, and the factor
+// of a SUBOFF stern fin against the formulas evaluated by hand from its dimensions.
+TEST(Viscous, ViscousCirculationFactor) {
+  EXPECT_NEAR(potentialSectionLiftSlope(0.0), 2 * M_PI, 1e-14);
+  EXPECT_NEAR(potentialSectionLiftSlope(0.12), 2 * M_PI * (1 + 0.12 * 0.769800), 1e-5);
+  EXPECT_NEAR(kViscousSectionLiftSlope, 1.8 * M_PI, 1e-14);  // Whicker & Fehlner's 1.8π
+  for (double A : {0.5, 1.0, 4.0})
+    EXPECT_NEAR(wingLiftSlope(A, 0.0, 2 * M_PI), 2 * M_PI * A / (2 + std::sqrt(A * A + 4)), 1e-14);
+  EXPECT_TRUE(manta::test::relNear(wingLiftSlope(1e-4, 0.3, 5.0), M_PI * 1e-4 / 2, 1e-6));  // slender wing
+  EXPECT_TRUE(manta::test::relNear(wingLiftSlope(1e6, 0.0, 5.0), 5.0, 1e-5));               // section
+  EXPECT_NEAR(viscousCirculationFactor(0.2, 1e-4, 0.0), 1.0, 1e-6);
+  EXPECT_NEAR(viscousCirculationFactor(0.2, 1e6, 0.0), 0.9 / (1 + 0.2 * 0.769800), 1e-5);
+  EXPECT_THROW(wingLiftSlope(0.0, 0.0, 5.0), std::invalid_argument);
+  // SUBOFF stern fin (Groves 1989): tip on R = 0.833333 ft, c(r) = 0.88859 − 0.466308 r ft, LE
+  // sweep tan⁻¹ 0.466308, TE straight at 13.146284 ft, t/c = 0.20. The exposed root: where the
+  // mid-chord point meets the hull (scanned here on a 1e-5 ft grid).
+  const Vehicle v = suboffPreset("AFF-3");
+  const auto& fin = v.wings.front();
+  const double ft = 0.3048;
+  double r0 = 0;
+  while (r0 < 0.833333 * ft && r0 < v.hull->radius((13.146284 - 0.5 * (0.88859 - 0.466308 * r0 / ft)) * ft))
+    r0 += 1e-5 * ft;
+  EXPECT_NEAR(exposedRootRadius(fin, *v.hull), r0, 2e-5 * ft);
+  const double b = 0.833333 * ft - r0, c0 = (0.88859 - 0.466308 * r0 / ft) * ft, ct = 0.5 * ft;
+  const double A = 2 * b * b / (0.5 * (c0 + ct) * b), tl = 0.466308 - 0.5 * (c0 - ct) / b;
+  auto slope = [&](double kappa) {
+    return 2 * M_PI * A / (2 + std::sqrt(A * A / (kappa * kappa) * (1 + tl * tl) + 4));
+  };
+  const double byHand = slope(0.9) / slope(1 + 0.2 * 0.769800);
+  std::printf("SUBOFF fin: exposed span %.4f m, A_e %.3f, κ = %.4f (by hand %.4f)\n", b, A,
+              viscousCirculationFactor(fin, *v.hull), byHand);
+  EXPECT_NEAR(viscousCirculationFactor(fin, *v.hull), byHand, 2e-4);
+  EXPECT_GT(byHand, 0.9);
+  EXPECT_LT(byHand, 0.97);
+}

@@ -117,6 +117,11 @@ struct PanelCaptiveOptions {
   /// carries over onto the hull (K_B(W) = (1 + τ)² − K_W(B), Pitts, Nielsen & Kaattari 1957) falls
   /// with it. Its loads from its own deflection are unchanged.
   bool tailInHullWake = true;
+  /// Viscous lift slope of the sail, fins and planes: each sheds κ times its Kutta circulation,
+  /// κ = viscousCirculationFactor (viscous.hpp: the measured section slope 0.9 · 2π of Whicker &
+  /// Fehlner 1958 against the section's potential-flow slope, through the Polhamus lift slope of
+  /// the surface's aspect ratio), in every run, deflections included.
+  bool viscousSectionLift = true;
   void validate() const { mesh.validate(); }
 };
 

@@ -46,7 +46,7 @@ enum class SectionType {
 
 struct Section {
   SectionType type = SectionType::Naca4;
-  double thickness = 0.12;  ///< t/c for Naca4 [-]
+  double thickness = 0.12;  ///< largest t/c (set for every type: 0.20 SUBOFF appendage, 0.181 SUBOFF sail) [-]
   /// Half-thickness [m] at chord fraction xi for chord c [m].
   double halfThickness(double xi, double chord) const;
 };

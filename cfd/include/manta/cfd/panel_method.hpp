@@ -83,6 +83,9 @@ class PanelSolver {
     Eigen::VectorXd phi;                    ///< perturbation potential at the panels [m^2/s]
     std::vector<Eigen::Vector3d> velocity;  ///< total velocity V + ∇φ at the panels [m/s]
     Eigen::VectorXd cp;                     ///< 1 − |V + ∇φ|² / |V|²
+    /// Doublet strength Δφ of each wake strip [m²/s] (steadyMotion): φ_upper − φ_lower under the
+    /// Kutta condition, the scaled circulation under a circulationScale.
+    Eigen::VectorXd wakeStrength;
   };
   FlowSolution uniformFlow(const Eigen::Vector3d& V) const;
 
@@ -95,8 +98,16 @@ class PanelSolver {
   /// the linearised treatment of a deflected control surface, whose panels stay where they
   /// are while their normals turn with the surface (a transpiration condition; the error is
   /// second order in the deflection, and one factorisation serves every deflection).
+  ///
+  /// `circulationScale` (optional, one factor per trailing edge of the mesh) sheds from each
+  /// trailing edge κ times the Kutta circulation: the body flow is then solved again, without
+  /// the Kutta condition, with those wake strengths prescribed (the matrix without wake
+  /// columns, factorised once). κ = 1 is the Kutta solution, κ = 0 the acyclic flow. It carries
+  /// a viscous lift-slope reduction (viscous.hpp, viscousCirculationFactor) into the whole flow,
+  /// the lift the surface carries over onto the hull included.
   FlowSolution steadyMotion(const Eigen::Vector3d& V, const Eigen::Vector3d& Omega, const Eigen::Vector3d& origin,
-                            const std::vector<Eigen::Vector3d>* normals = nullptr) const;
+                            const std::vector<Eigen::Vector3d>* normals = nullptr,
+                            const std::vector<double>* circulationScale = nullptr) const;
 
   /// Force and moment about `origin` from a steadyMotion solution [N, N m]; pass the same
   /// `normals` as to steadyMotion so the pressure acts on the deflected surface. `pressureScale`
@@ -119,7 +130,8 @@ class PanelSolver {
   /// 6×6 added-mass matrix about `origin` (body axes, SI) from the unit-motion potentials.
   Eigen::Matrix<double, 6, 6> addedMass(double rho, const Eigen::Vector3d& origin) const;
 
-  /// Trefftz-plane analysis of the wakes for an onset flow of speed U along −x: lift
+  /// Trefftz-plane analysis of the wakes (strengths flow.wakeStrength when set, else the
+  /// trailing-edge jumps of flow.phi) for an onset flow of speed U along −x: lift
   /// L = ρ U ∑ Γ Δs (along each strip's upper normal) and induced drag D = −(ρ/2) ∑ Γ ∂φ/∂n Δs.
   struct Trefftz {
     double lift = 0, inducedDrag = 0;     ///< [N]

@@ -110,6 +110,39 @@ double boundaryLayerDynamicPressureRatio(double y, double delta);
 /// radius over the fin's tip radius. 1 at τ = 0, 2 at τ = 1. It is the body's upwash on the fin.
 double bodyUpwashFactor(double radiusOverTipRadius);
 
+/// Lift-curve slope of a symmetric section in potential flow, 2π (1 + 4/(3√3) t/c) [1/rad]: exact
+/// for a Joukowski section of thickness ratio t/c (Abbott & von Doenhoff 1959, Theory of Wing
+/// Sections, §4.3; Katz & Plotkin 2001, §6.7), the slope a thick section has in a panel method.
+double potentialSectionLiftSlope(double thicknessRatio);
+
+/// Measured section lift-curve slope of the low-aspect-ratio all-movable control surfaces of
+/// submarine practice, 0.9 · 2π [1/rad] (Whicker & Fehlner 1958, DTMB Rep. 933, the 1.8π of their
+/// lift-slope formula; used the same way by Hoerner & Borst 1985, Fluid-Dynamic Lift, ch. 3). The
+/// boundary layer at the trailing edge keeps the circulation below the Kutta value.
+inline constexpr double kViscousSectionLiftSlope = 0.9 * 2 * M_PI;
+
+/// Lift-curve slope of a straight-tapered wing at low speed [1/rad] (Polhamus; DATCOM §4.1.3.2,
+/// eq. 4.1.3.2-a with β = 1): C_Lα = 2πA / (2 + √(A²/κ² (1 + tan²Λ½) + 4)), κ = a0 / 2π, for
+/// aspect ratio A, half-chord sweep Λ½ [rad] and section slope a0 [1/rad]. It joins the slender
+/// wing's πA/2 at small A and a0 at large A.
+double wingLiftSlope(double aspectRatio, double halfChordSweep, double sectionLiftSlope);
+
+/// Viscous circulation factor of a lifting surface: the ratio of its lift-curve slope with the
+/// measured section slope (kViscousSectionLiftSlope) to that with the potential-flow slope of its
+/// own section (potentialSectionLiftSlope), both by wingLiftSlope. Multiplying the Kutta
+/// circulation by it gives the panel method the viscous lift slope (PanelSolver::steadyMotion,
+/// circulationScale). Near 1 for very low aspect ratios, whose lift does not depend on the section.
+double viscousCirculationFactor(double thicknessRatio, double aspectRatio, double halfChordSweep);
+
+/// Radial station [m] where a wing leaves the hull: the station whose mid-chord point lies on the
+/// hull's surface (the wing's own rootRadius when that is already outside).
+double exposedRootRadius(const Wing& wing, const HullProfile& hull);
+
+/// The same for a wing of a vehicle: thickness ratio of its section (Section::thickness), aspect
+/// ratio 2 b²/S of the exposed planform reflected in the hull (b from exposedRootRadius to the
+/// tip), half-chord sweep from its leading-edge sweep and taper over that span.
+double viscousCirculationFactor(const Wing& wing, const HullProfile& hull);
+
 /// C_D of a square flat plate normal to the flow, 1.18 (Hoerner 1965, Fluid-Dynamic Drag, ch. 3).
 inline constexpr double kSquarePlateNormalDrag = 1.18;
 
