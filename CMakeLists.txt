@@ -51,6 +51,7 @@ target_include_directories(manta_sundials SYSTEM INTERFACE ${SUNDIALS_INCLUDE_DI
 target_link_libraries(manta_sundials INTERFACE ${SUNDIALS_CVODES_LIB} ${SUNDIALS_NVECSERIAL_LIB}
   ${SUNDIALS_SUNLINSOLDENSE_LIB} ${SUNDIALS_SUNMATRIXDENSE_LIB} ${SUNDIALS_SUNNONLINSOLFP_LIB})
 
+add_subdirectory(common)
 add_subdirectory(cfd)
 add_subdirectory(coefficients)
 add_subdirectory(eom)

@@ -19,6 +19,7 @@
 #include "manta/coefficients/conversions.hpp"
 #include "manta/coefficients/database.hpp"
 #include "manta/coefficients/extraction.hpp"
+#include "manta/common/units.hpp"
 #include "manta/maneuvers/report.hpp"
 
 namespace fs = std::filesystem;
@@ -28,7 +29,7 @@ using manta::app::Case;
 
 namespace {
 
-constexpr double kRad = M_PI / 180.0;
+constexpr double kRad = manta::kRadPerDeg;
 
 void writeOutputs(const fs::path& dir, const std::string& stem, const std::string& json, const std::string* csv) {
   if (dir.empty()) return;
@@ -808,7 +809,7 @@ int main(int argc, char** argv) {
       manifest["stability"] = fs::absolute(data / "stability" / "stability.json").string();
       // Angles beyond the rudder's limit would repeat the limit's turn: left out, with a message.
       const double rudderMax =
-          (set.rudder ? set.rudder->maxDeflection : co::ControlSurface{}.maxDeflection) * 180 / M_PI;
+          (set.rudder ? set.rudder->maxDeflection : co::ControlSurface{}.maxDeflection) * manta::kDegPerRad;
       std::vector<double> rudders;
       for (double d : repRudders)
         if (std::abs(d) <= rudderMax + 1e-9)

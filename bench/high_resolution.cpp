@@ -8,6 +8,7 @@
 #include <string>
 
 #include "manta/cfd/captive.hpp"
+#include "manta/common/units.hpp"
 
 int main(int argc, char** argv) {
   using namespace manta::cfd;
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     auto s = makePanelCaptiveSolver(v, o, ref);
     CaptiveCondition tow{"straight", 3.0}, drift{"drift", 3.0}, incidence{"incidence", 3.0};
-    drift.drift = incidence.incidence = 10 * M_PI / 180;
+    drift.drift = incidence.incidence = 10 * manta::kRadPerDeg;
     const auto a = s->run(tow), b = s->run(drift), c = s->run(incidence);
     std::printf("%s %6d panels (%.0f s): X' %.3e | drift Y' %.6f N' %.6f | incidence Z' %.6f M' %.6f\n", argv[1],
                 a.panels, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), a.prime[0],

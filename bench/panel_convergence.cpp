@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "manta/cfd/captive.hpp"
+#include "manta/common/units.hpp"
 
 using namespace manta::cfd;
 
@@ -60,7 +61,8 @@ int main(int argc, char** argv) {
     if (isSigned)
       for (std::size_t j = 0; j < matrix.size(); ++j)
         if (matrix[j].test == c.test && std::abs(angle(matrix[j]) + x) < 1e-12) mirror = j;
-    std::printf("%-12s %6.1f deg  R %4.0f m  U %5.2f m/s |", c.test.c_str(), x * 180 / M_PI, c.armRadius, c.speed);
+    std::printf("%-12s %6.1f deg  R %4.0f m  U %5.2f m/s |", c.test.c_str(), x * manta::kDegPerRad, c.armRadius,
+                c.speed);
     for (int i : principal.at(c.test)) {
       double f[3];
       for (int g = 0; g < 3; ++g)
@@ -86,7 +88,7 @@ int main(int argc, char** argv) {
         return k;
     return std::size_t(0);
   };
-  const double d10 = 10 * M_PI / 180;
+  const double d10 = 10 * manta::kRadPerDeg;
   const std::size_t kd = find("drift", d10, 0), ki = find("incidence", d10, 0), kr = find("rudder", d10, 0),
                     ka = find("arm_yaw", 0, 10);
   std::printf("\n panels  matrix [s]   Y'(b=10)   N'(b=10)   Z'(a=10)   M'(a=10)  Y'(dr=10)   N'(R=10)\n");

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "manta/common/units.hpp"
 #include "manta/maneuvers/maneuvers.hpp"
 
 namespace {
@@ -23,7 +24,7 @@ void turningCircle(benchmark::State& state, manta::eom::IntegrationMethod method
   o.integrator.method = method;
   long steps = 0, rhs = 0;
   for (auto _ : state) {
-    auto r = manta::maneuvers::turningCircle(model, 20 * M_PI / 180, o);
+    auto r = manta::maneuvers::turningCircle(model, 20 * manta::kRadPerDeg, o);
     benchmark::DoNotOptimize(r.metrics.tacticalDiameter);
     steps = r.simulation.stats.steps;
     rhs = r.simulation.stats.rhsEvaluations;

@@ -14,12 +14,11 @@
 #include "manta/cfd/panel_method.hpp"
 #include "manta/cfd/viscous.hpp"
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/units.hpp"
 
 namespace manta::cfd {
 
-namespace {
-constexpr double kDeg = 180.0 / M_PI;
-}
+namespace {}
 
 Eigen::Vector3d CaptiveCondition::velocity() const {
   // Oblique tow: v' = −β, w' = α (seed method.md conventions).
@@ -265,22 +264,22 @@ std::vector<CaptiveCondition> seedMatrix() {
   for (int i = 0; i < 6; ++i) m.push_back({"straight", 3.046 + i * (9.255 - 3.046) / 5});
   for (int d = -14; d <= 14; d += 2) {
     CaptiveCondition c{"drift", 3.0};
-    c.drift = d / kDeg;
+    c.drift = d / kDegPerRad;
     m.push_back(c);
   }
   for (int a = -14; a <= 14; a += 2) {
     CaptiveCondition c{"incidence", 3.0};
-    c.incidence = a / kDeg;
+    c.incidence = a / kDegPerRad;
     m.push_back(c);
   }
   for (int d = -10; d <= 10; d += 5) {
     CaptiveCondition c{"rudder", 3.3436};
-    c.rudder = d / kDeg;
+    c.rudder = d / kDegPerRad;
     m.push_back(c);
   }
   for (int d = -10; d <= 10; d += 5) {
     CaptiveCondition c{"stern_planes", 3.3436};
-    c.sternPlanes = d / kDeg;
+    c.sternPlanes = d / kDegPerRad;
     m.push_back(c);
   }
   for (const char* test : {"arm_yaw", "arm_pitch"})
@@ -330,9 +329,9 @@ std::string captiveCsvHeader() {
 
 std::string captiveCsvRow(const CaptiveResult& r) {
   const auto& c = r.condition;
-  std::string s =
-      fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", c.test, c.speed, c.drift * kDeg,
-                  c.incidence * kDeg, c.armRadius, c.rudder * kDeg, c.sternPlanes * kDeg, c.bowPlanes * kDeg);
+  std::string s = fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", c.test, c.speed,
+                              c.drift * kDegPerRad, c.incidence * kDegPerRad, c.armRadius, c.rudder * kDegPerRad,
+                              c.sternPlanes * kDegPerRad, c.bowPlanes * kDegPerRad);
   for (int i = 0; i < 6; ++i) s += fmt::format(",{:.9g}", r.loads[i]);
   for (int i = 0; i < 6; ++i) s += fmt::format(",{:.9g}", r.prime[i]);
   s += fmt::format(",{},{:.4f},{}\n", r.panels, r.wallTime, r.solver);

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "manta/common/units.hpp"
+
 namespace manta::cfd {
 
 namespace {
-
-constexpr double kFt = 0.3048;
 
 // Groves, Huang & Chang (1989) hull equations, feet (Appendix A constants).
 double suboffRadiusFt(double x) {
@@ -39,8 +39,8 @@ double suboffRadiusFt(double x) {
 
 class SuboffHull final : public HullProfile {
  public:
-  double length() const override { return 14.291667 * kFt; }
-  double radius(double s) const override { return suboffRadiusFt(s / kFt) * kFt; }
+  double length() const override { return 14.291667 * kMetrePerFoot; }
+  double radius(double s) const override { return suboffRadiusFt(s / kMetrePerFoot) * kMetrePerFoot; }
   std::string describe() const override { return "DARPA SUBOFF hull (Groves, Huang & Chang 1989)"; }
 };
 
@@ -176,7 +176,7 @@ double Section::halfThickness(double xi, double chord) const {
       return chord * (0.29690 * std::sqrt(xi) - 0.12600 * xi - 0.35160 * xi * xi + 0.28520 * xi * xi * xi -
                       0.10450 * std::pow(xi, 4));
     case SectionType::SuboffSail:
-      return kFt * suboffSailHalfThicknessFt(kSailLeadingEdgeFt + xi * kSailChordFt);
+      return kMetrePerFoot * suboffSailHalfThicknessFt(kSailLeadingEdgeFt + xi * kSailChordFt);
   }
   return 0;
 }
@@ -230,7 +230,7 @@ Eigen::Vector3d wingPoint(const Wing& w, const HullProfile& hull, double xi, dou
   if (w.section.type == SectionType::SuboffSail) {
     // Sail: uniform section from the hull to the cap base, then the ellipsoidal cap
     // Z2 = (Z1^2 - (2(y - base))^2)^(1/2), parametrised by an angle so it closes smoothly.
-    const double base = kSailCapBaseFt * kFt, c = w.rootChord;
+    const double base = kSailCapBaseFt * kMetrePerFoot, c = w.rootChord;
     s = w.rootLeadingEdge + xi * c;
     const double Z1 = w.section.halfThickness(xi, c);
     constexpr double etaBase = 0.75;
@@ -348,10 +348,10 @@ Vehicle suboffPreset(const std::string& configuration) {
   v.hull = suboffHull();
   Wing sail;
   sail.name = "sail";
-  sail.rootChord = sail.tipChord = kSailChordFt * kFt;
+  sail.rootChord = sail.tipChord = kSailChordFt * kMetrePerFoot;
   sail.rootRadius = 0;
-  sail.span = (kSailCapBaseFt + 0.109375 / 2) * kFt;
-  sail.rootLeadingEdge = kSailLeadingEdgeFt * kFt;
+  sail.span = (kSailCapBaseFt + 0.109375 / 2) * kMetrePerFoot;
+  sail.rootLeadingEdge = kSailLeadingEdgeFt * kMetrePerFoot;
   sail.rollAngle = 0;
   sail.section = sectionFromName("suboff_sail");
   sail.capTip = false;
@@ -361,10 +361,10 @@ Vehicle suboffPreset(const std::string& configuration) {
     Wing f;
     f.name = name;
     f.rootRadius = 0;
-    f.span = 0.833333 * kFt;
-    f.rootChord = 0.88859 * kFt;
-    f.tipChord = (0.88859 - 0.466308 * 0.833333) * kFt;
-    f.rootLeadingEdge = (13.146284 - 0.88859) * kFt;
+    f.span = 0.833333 * kMetrePerFoot;
+    f.rootChord = 0.88859 * kMetrePerFoot;
+    f.tipChord = (0.88859 - 0.466308 * 0.833333) * kMetrePerFoot;
+    f.rootLeadingEdge = (13.146284 - 0.88859) * kMetrePerFoot;
     f.sweep = std::atan(0.466308);  // s_LE = h - c(y): the leading edge sweeps aft going out
     f.rollAngle = roll;
     f.section = sectionFromName("suboff_appendage");
@@ -379,10 +379,10 @@ Vehicle suboffPreset(const std::string& configuration) {
   auto ring = [&](int which) {
     RingWing r;
     r.name = which == 1 ? "ring_wing_1" : "ring_wing_2";
-    r.leadingEdge = 13.46990 * kFt;
-    r.leadingEdgeRadius = (which == 1 ? 0.43004 : 0.47681) * kFt;
-    r.trailingEdge = (which == 1 ? 14.21661 : 14.20712) * kFt;
-    r.trailingEdgeRadius = (which == 1 ? 0.35659 : 0.33856) * kFt;
+    r.leadingEdge = 13.46990 * kMetrePerFoot;
+    r.leadingEdgeRadius = (which == 1 ? 0.43004 : 0.47681) * kMetrePerFoot;
+    r.trailingEdge = (which == 1 ? 14.21661 : 14.20712) * kMetrePerFoot;
+    r.trailingEdgeRadius = (which == 1 ? 0.35659 : 0.33856) * kMetrePerFoot;
     return r;
   };
   auto struts = [&](int which) {
@@ -393,12 +393,12 @@ Vehicle suboffPreset(const std::string& configuration) {
     for (int k = 0; k < 4; ++k) {
       Wing st;
       st.name = "strut_" + std::to_string(k + 1);
-      st.rootChord = st.tipChord = 0.25 * kFt;
+      st.rootChord = st.tipChord = 0.25 * kMetrePerFoot;
       // Planform referred to the axis (r = 0); the strut itself starts where it meets the
       // hull, at R1 = 0.14726 ft (Groves: x = 13.589 ft).
       st.rootRadius = 0;
-      st.span = R2 * kFt;
-      st.rootLeadingEdge = 13.556128 * kFt;
+      st.span = R2 * kMetrePerFoot;
+      st.rootLeadingEdge = 13.556128 * kMetrePerFoot;
       (void)R1;
       st.sweep = std::atan(0.223221);
       st.rollAngle = M_PI / 4 + k * M_PI / 2;  // 45° from the tap meridians

@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/units.hpp"
 
 namespace manta::cfd {
 
@@ -30,7 +31,6 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = 180.0 / kPi;
 
 // Writes text to a file atomically (a crash never leaves half a dictionary behind).
 void writeText(const fs::path& file, const std::string& text) {
@@ -416,22 +416,22 @@ void OpenFoamOptions::validate() const {
 
 std::string foamCaseName(const CaptiveCondition& c) {
   if (c.test == "straight") return fmt::format("straight_u{:05.2f}", c.speed);
-  if (c.test == "drift") return fmt::format("drift_{}_u{:05.2f}", signedTag(c.drift * kDeg), c.speed);
-  if (c.test == "incidence") return fmt::format("incidence_{}_u{:05.2f}", signedTag(c.incidence * kDeg), c.speed);
+  if (c.test == "drift") return fmt::format("drift_{}_u{:05.2f}", signedTag(c.drift * kDegPerRad), c.speed);
+  if (c.test == "incidence") return fmt::format("incidence_{}_u{:05.2f}", signedTag(c.incidence * kDegPerRad), c.speed);
   if (c.test == "arm_yaw" || c.test == "arm_pitch")
     return fmt::format("{}_R{:05.2f}_u{:05.2f}", c.test, c.armRadius, c.speed);
-  if (c.test == "rudder") return fmt::format("rudder_{}_u{:05.2f}", signedTag(c.rudder * kDeg), c.speed);
+  if (c.test == "rudder") return fmt::format("rudder_{}_u{:05.2f}", signedTag(c.rudder * kDegPerRad), c.speed);
   if (c.test == "stern_planes")
-    return fmt::format("stern_planes_{}_u{:05.2f}", signedTag(c.sternPlanes * kDeg), c.speed);
-  return fmt::format("{}_b{}_a{}_R{:05.2f}_r{}_s{}_u{:05.2f}", c.test, signedTag(c.drift * kDeg),
-                     signedTag(c.incidence * kDeg), c.armRadius, signedTag(c.rudder * kDeg),
-                     signedTag(c.sternPlanes * kDeg), c.speed);
+    return fmt::format("stern_planes_{}_u{:05.2f}", signedTag(c.sternPlanes * kDegPerRad), c.speed);
+  return fmt::format("{}_b{}_a{}_R{:05.2f}_r{}_s{}_u{:05.2f}", c.test, signedTag(c.drift * kDegPerRad),
+                     signedTag(c.incidence * kDegPerRad), c.armRadius, signedTag(c.rudder * kDegPerRad),
+                     signedTag(c.sternPlanes * kDegPerRad), c.speed);
 }
 
 std::string foamMeshName(const CaptiveCondition& c) {
   if (c.rudder == 0 && c.sternPlanes == 0 && c.bowPlanes == 0) return "mesh_undeflected";
-  return fmt::format("mesh_r{}_s{}_b{}", signedTag(c.rudder * kDeg), signedTag(c.sternPlanes * kDeg),
-                     signedTag(c.bowPlanes * kDeg));
+  return fmt::format("mesh_r{}_s{}_b{}", signedTag(c.rudder * kDegPerRad), signedTag(c.sternPlanes * kDegPerRad),
+                     signedTag(c.bowPlanes * kDegPerRad));
 }
 
 Eigen::Vector3d armRelativeVelocity(const CaptiveCondition& arm, const Eigen::Vector3d& r) {

@@ -4,14 +4,13 @@
 #include <set>
 
 #include "manta/coefficients/toml_table.hpp"
+#include "manta/common/units.hpp"
 
 namespace manta::cfd {
 
 using manta::coefficients::InputError;
 
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 using Table = manta::coefficients::TomlTable;
 
@@ -54,7 +53,7 @@ VehicleFile readVehicleFile(const std::filesystem::path& path) {
         v.hull = suboffHull();
       } else if (type == "myring") {
         v.hull = myringHull(hull.number("nose_length"), hull.number("middle_length"), hull.number("tail_length"),
-                            hull.number("nose_exponent", 2.0), hull.number("tail_angle_deg", 0.0) * kDeg,
+                            hull.number("nose_exponent", 2.0), hull.number("tail_angle_deg", 0.0) * kRadPerDeg,
                             hull.number("diameter"));
       } else if (type == "spheroid") {  // a sphere when length == diameter
         v.hull = spheroidHull(hull.number("length"), hull.number("diameter"));
@@ -84,9 +83,9 @@ VehicleFile readVehicleFile(const std::filesystem::path& path) {
       w.tipChord = a.number("tip_chord", w.rootChord);
       w.rootRadius = a.number("root_radius", 0.0);
       w.span = a.number("span");
-      w.sweep = a.number("sweep_deg", 0.0) * kDeg;
+      w.sweep = a.number("sweep_deg", 0.0) * kRadPerDeg;
       w.rootLeadingEdge = a.number("root_leading_edge");
-      w.rollAngle = a.number("roll_deg", 0.0) * kDeg;
+      w.rollAngle = a.number("roll_deg", 0.0) * kRadPerDeg;
       try {
         w.section = sectionFromName(a.string("section", "naca0012"));
       } catch (const std::invalid_argument& e) {
@@ -108,7 +107,7 @@ VehicleFile readVehicleFile(const std::filesystem::path& path) {
     const double d = c.number(key, 0.0);
     if (std::abs(d) > 90) c.fail(key, "deflection beyond ±90 degrees");
     for (auto& w : v.wings)
-      if (w.control == kind) w.deflection = d * kDeg;
+      if (w.control == kind) w.deflection = d * kRadPerDeg;
   }
 
   try {
@@ -233,11 +232,11 @@ std::vector<CaptiveCondition> readCaptiveMatrix(const std::filesystem::path& pat
         if (k == "arm_radius_m" && !(std::abs(x) > 0))
           r.fail(k, "must be a nonzero finite radius [m] (negative: rotation of the other sense)");
         for (CaptiveCondition c : runs) {
-          if (k == "drift_deg") c.drift = x * kDeg;
-          if (k == "incidence_deg") c.incidence = x * kDeg;
-          if (k == "rudder_deg") c.rudder = x * kDeg;
-          if (k == "stern_planes_deg") c.sternPlanes = x * kDeg;
-          if (k == "bow_planes_deg") c.bowPlanes = x * kDeg;
+          if (k == "drift_deg") c.drift = x * kRadPerDeg;
+          if (k == "incidence_deg") c.incidence = x * kRadPerDeg;
+          if (k == "rudder_deg") c.rudder = x * kRadPerDeg;
+          if (k == "stern_planes_deg") c.sternPlanes = x * kRadPerDeg;
+          if (k == "bow_planes_deg") c.bowPlanes = x * kRadPerDeg;
           if (k == "arm_radius_m") c.armRadius = x;
           next.push_back(c);
         }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "manta/coefficients/terms.hpp"
+#include "manta/common/units.hpp"
 
 namespace manta::coefficients {
 
@@ -113,7 +114,7 @@ class Reader {
 
 ControlSurface readSurface(const Reader& r) {
   r.allowOnly({"max_deg", "rate_deg_s", "time_constant_s"});
-  constexpr double deg = M_PI / 180.0;
+  constexpr double deg = kRadPerDeg;
   ControlSurface s;
   s.maxDeflection = r.number("max_deg") * deg;
   if (auto rate = r.optNumber("rate_deg_s")) s.maxRate = *rate * deg;
@@ -352,7 +353,7 @@ std::string toJson(const CoefficientSet& s) {
   j["propulsion"] = prop;
   json controls = json::object();
   auto surf = [](const ControlSurface& c) {
-    constexpr double deg = 180.0 / M_PI;
+    constexpr double deg = kDegPerRad;
     return json{{"max_deg", c.maxDeflection * deg},
                 {"rate_deg_s", c.maxRate ? json(*c.maxRate * deg) : json(nullptr)},
                 {"time_constant_s", c.timeConstant}};

@@ -9,11 +9,11 @@
 
 #include "manta/coefficients/coefficient_set.hpp"
 #include "manta/coefficients/terms.hpp"
+#include "manta/common/units.hpp"
 
 namespace manta::coefficients {
 
 namespace {
-constexpr double kDeg = M_PI / 180;
 
 std::vector<std::string> splitCsv(const std::string& line) {
   std::vector<std::string> out;
@@ -82,12 +82,12 @@ ForceTable readForceTable(const std::filesystem::path& csv) {
     if (!known) throw InputError(file, where + ", test", "unknown test \"" + r.test + "\"");
     r.speed = number("speed_m_s");
     if (!(r.speed > 0)) throw InputError(file, where + ", speed_m_s", "must be positive");
-    r.drift = number("drift_deg") * kDeg;
-    r.incidence = number("incidence_deg") * kDeg;
+    r.drift = number("drift_deg") * kRadPerDeg;
+    r.incidence = number("incidence_deg") * kRadPerDeg;
     r.armRadius = number("arm_radius_m");
-    r.rudder = number("rudder_deg") * kDeg;
-    r.sternPlanes = number("stern_planes_deg") * kDeg;
-    r.bowPlanes = number("bow_planes_deg") * kDeg;
+    r.rudder = number("rudder_deg") * kRadPerDeg;
+    r.sternPlanes = number("stern_planes_deg") * kRadPerDeg;
+    r.bowPlanes = number("bow_planes_deg") * kRadPerDeg;
     const char* loads[] = {"Xp", "Yp", "Zp", "Kp", "Mp", "Np"};
     for (int k = 0; k < 6; ++k) r.prime[k] = number(loads[k]);
     std::string key = r.test;

@@ -7,14 +7,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "manta/common/units.hpp"
+
 namespace manta::maneuvers {
 
 namespace ix = eom::idx;
 using nlohmann::json;
 
 namespace {
-
-constexpr double kDeg = 180.0 / M_PI;
 
 json opt(const std::optional<double>& v, double scale = 1.0) { return v ? json(*v * scale) : json(nullptr); }
 
@@ -82,10 +82,10 @@ std::string timeSeriesCsv(const eom::SimulationResult& sim) {
     o << fmt::format(
         "{:.4f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},"
         "{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n",
-        s.t, x[ix::x0], x[ix::y0], x[ix::z0], x[ix::phi] * kDeg, x[ix::theta] * kDeg, x[ix::psi] * kDeg, x[ix::u],
-        x[ix::v], x[ix::w], x[ix::p] * kDeg, x[ix::q] * kDeg, x[ix::r] * kDeg, speedOf(x), driftOf(x) * kDeg,
-        x[ix::dr] * kDeg, x[ix::ds] * kDeg, x[ix::db] * kDeg, s.cmd.rudder * kDeg, s.cmd.sternPlanes * kDeg,
-        s.cmd.commandSpeed);
+        s.t, x[ix::x0], x[ix::y0], x[ix::z0], x[ix::phi] * kDegPerRad, x[ix::theta] * kDegPerRad,
+        x[ix::psi] * kDegPerRad, x[ix::u], x[ix::v], x[ix::w], x[ix::p] * kDegPerRad, x[ix::q] * kDegPerRad,
+        x[ix::r] * kDegPerRad, speedOf(x), driftOf(x) * kDegPerRad, x[ix::dr] * kDegPerRad, x[ix::ds] * kDegPerRad,
+        x[ix::db] * kDegPerRad, s.cmd.rudder * kDegPerRad, s.cmd.sternPlanes * kDegPerRad, s.cmd.commandSpeed);
   }
   return o.str();
 }
@@ -100,7 +100,7 @@ std::string turningCircleJson(const eom::VehicleModel& model, const TurningCircl
              "positions of the body origin, NED earth axes, approach along +x0; beta = atan2(-v, u) at the origin; "
              "rudder + = trailing edge to port"},
             {"metrics",
-             {{"rudder_deg", m.rudder * kDeg},
+             {{"rudder_deg", m.rudder * kDegPerRad},
               {"turn_direction", m.turnDirection > 0 ? "starboard" : "port"},
               {"advance_m", opt(m.advance)},
               {"transfer_m", opt(m.transfer)},
@@ -112,17 +112,17 @@ std::string turningCircleJson(const eom::VehicleModel& model, const TurningCircl
               {"time_to_180_s", opt(m.timeTo180)},
               {"steady_turning_diameter_m", m.steadyDiameter},
               {"steady_turning_diameter_over_L", m.steadyDiameter / L},
-              {"steady_yaw_rate_deg_s", m.steadyYawRate * kDeg},
+              {"steady_yaw_rate_deg_s", m.steadyYawRate * kDegPerRad},
               {"steady_yaw_rate_prime", m.steadyYawRatePrime},
-              {"drift_angle_deg", m.driftAngle * kDeg},
+              {"drift_angle_deg", m.driftAngle * kDegPerRad},
               {"speed_ratio", m.speedRatio},
-              {"steady_heel_deg", m.steadyHeel * kDeg},
-              {"max_heel_deg", m.maxHeel * kDeg},
+              {"steady_heel_deg", m.steadyHeel * kDegPerRad},
+              {"max_heel_deg", m.maxHeel * kDegPerRad},
               {"time_of_max_heel_s", m.timeOfMaxHeel},
               {"depth_change_m", m.depthChange},
               {"max_depth_excursion_m", m.maxDepthExcursion},
-              {"steady_pitch_deg", m.steadyPitch * kDeg},
-              {"max_pitch_deg", m.maxPitch * kDeg},
+              {"steady_pitch_deg", m.steadyPitch * kDegPerRad},
+              {"max_pitch_deg", m.maxPitch * kDegPerRad},
               {"steady", m.steady}}},
             {"warnings", r.warnings},
             {"integrator", statsJson(r.simulation)}};
@@ -132,7 +132,7 @@ std::string turningCircleJson(const eom::VehicleModel& model, const TurningCircl
 std::string zigzagJson(const eom::VehicleModel& model, const ZigzagResult& r, const ManeuverOptions& o) {
   const auto& m = r.metrics;
   json os = json::array(), ot = json::array(), ex = json::array(), dz = json::array();
-  for (double a : m.overshootAngles) os.push_back(a * kDeg);
+  for (double a : m.overshootAngles) os.push_back(a * kDegPerRad);
   for (double t : m.overshootTimes) ot.push_back(t);
   for (double t : m.executeTimes) ex.push_back(t);
   for (double z : m.depthOvershoots) dz.push_back(z);
@@ -140,8 +140,8 @@ std::string zigzagJson(const eom::VehicleModel& model, const ZigzagResult& r, co
             {"vehicle", vehicleJson(model)},
             {"options", optionsJson(o)},
             {"metrics",
-             {{"deflection_deg", m.deflection * kDeg},
-              {"switch_angle_deg", m.switchAngle * kDeg},
+             {{"deflection_deg", m.deflection * kDegPerRad},
+              {"switch_angle_deg", m.switchAngle * kDegPerRad},
               {"execute_times_s", ex},
               {"overshoot_angles_deg", os},
               {"overshoot_times_s", ot},
@@ -159,9 +159,9 @@ std::string pullOutJson(const eom::VehicleModel& model, const PullOutResult& r, 
             {"vehicle", vehicleJson(model)},
             {"options", optionsJson(o)},
             {"metrics",
-             {{"rudder_deg", m.rudder * kDeg},
-              {"yaw_rate_before_deg_s", {m.yawRateBefore[0] * kDeg, m.yawRateBefore[1] * kDeg}},
-              {"residual_yaw_rate_deg_s", {m.residualYawRate[0] * kDeg, m.residualYawRate[1] * kDeg}},
+             {{"rudder_deg", m.rudder * kDegPerRad},
+              {"yaw_rate_before_deg_s", {m.yawRateBefore[0] * kDegPerRad, m.yawRateBefore[1] * kDegPerRad}},
+              {"residual_yaw_rate_deg_s", {m.residualYawRate[0] * kDegPerRad, m.residualYawRate[1] * kDegPerRad}},
               {"stable", m.stable}}},
             {"integrator", {statsJson(r.simulation[0]), statsJson(r.simulation[1])}}};
   return j.dump(2) + "\n";
@@ -170,15 +170,15 @@ std::string pullOutJson(const eom::VehicleModel& model, const PullOutResult& r, 
 std::string spiralJson(const eom::VehicleModel& model, const SpiralResult& r, const ManeuverOptions& o) {
   json pts = json::array();
   for (const auto& p : r.points)
-    pts.push_back({{"rudder_deg", p.rudder * kDeg},
-                   {"yaw_rate_deg_s", p.yawRate * kDeg},
+    pts.push_back({{"rudder_deg", p.rudder * kDegPerRad},
+                   {"yaw_rate_deg_s", p.yawRate * kDegPerRad},
                    {"yaw_rate_prime", p.yawRatePrime},
                    {"speed_m_s", p.speed},
                    {"branch", p.branch < 0 ? "down" : "up"}});
   json j = {{"maneuver", "spiral"},
             {"vehicle", vehicleJson(model)},
             {"options", optionsJson(o)},
-            {"metrics", {{"hysteresis", r.hysteresis}, {"loop_width_deg", r.loopWidth * kDeg}}},
+            {"metrics", {{"hysteresis", r.hysteresis}, {"loop_width_deg", r.loopWidth * kDegPerRad}}},
             {"points", pts},
             {"integrator", statsJson(r.simulation)}};
   return j.dump(2) + "\n";
@@ -234,7 +234,7 @@ std::string turningCircleSummary(const eom::VehicleModel& model, const TurningCi
   };
   std::string s;
   s += fmt::format("Turning circle: {} ({}), U0 = {:.3f} m/s, rudder {:+.1f} deg, depth keeping {}\n",
-                   model.set().vehicleName, model.set().configuration, o.speed, m.rudder * kDeg,
+                   model.set().vehicleName, model.set().configuration, o.speed, m.rudder * kDegPerRad,
                    o.depthKeeping.enabled ? "on" : "off (planes fixed)");
   s += fmt::format("  turn to {}; positions of the body origin ({:.3f} m aft of the nose), L = {:.3f} m ({})\n",
                    m.turnDirection > 0 ? "starboard" : "port", model.set().reference.originAftOfNose, L,
@@ -244,14 +244,16 @@ std::string turningCircleSummary(const eom::VehicleModel& model, const TurningCi
   s += "  tactical diameter    " + val(m.tacticalDiameter) + "\n";
   s += fmt::format("  steady diameter      {:9.2f} m  ({:6.3f} L)   2 U_h / |psi_dot| (steady)\n", m.steadyDiameter,
                    m.steadyDiameter / L);
-  s += fmt::format("  steady yaw rate      {:9.3f} deg/s (r' = {:+.4f})\n", m.steadyYawRate * kDeg,
+  s += fmt::format("  steady yaw rate      {:9.3f} deg/s (r' = {:+.4f})\n", m.steadyYawRate * kDegPerRad,
                    m.steadyYawRatePrime);
-  s += fmt::format("  drift angle          {:9.2f} deg   (beta = atan2(-v, u) at the origin)\n", m.driftAngle * kDeg);
+  s += fmt::format("  drift angle          {:9.2f} deg   (beta = atan2(-v, u) at the origin)\n",
+                   m.driftAngle * kDegPerRad);
   s += fmt::format("  speed ratio U_ss/U0  {:9.3f}\n", m.speedRatio);
-  s += fmt::format("  heel steady / max    {:+9.2f} / {:+.2f} deg (max at {:.1f} s)\n", m.steadyHeel * kDeg,
-                   m.maxHeel * kDeg, m.timeOfMaxHeel);
+  s += fmt::format("  heel steady / max    {:+9.2f} / {:+.2f} deg (max at {:.1f} s)\n", m.steadyHeel * kDegPerRad,
+                   m.maxHeel * kDegPerRad, m.timeOfMaxHeel);
   s += fmt::format("  depth change / max   {:+9.3f} / {:.3f} m\n", m.depthChange, m.maxDepthExcursion);
-  s += fmt::format("  pitch steady / max   {:+9.2f} / {:+.2f} deg\n", m.steadyPitch * kDeg, m.maxPitch * kDeg);
+  s += fmt::format("  pitch steady / max   {:+9.2f} / {:+.2f} deg\n", m.steadyPitch * kDegPerRad,
+                   m.maxPitch * kDegPerRad);
   for (const auto& w : r.warnings) s += "  warning: " + w + "\n";
   return s;
 }
@@ -260,13 +262,13 @@ std::string zigzagSummary(const ZigzagResult& r) {
   const auto& m = r.metrics;
   const bool h = m.plane == ZigzagPlane::Horizontal;
   std::string s =
-      fmt::format("{} zig-zag {:.0f}/{:.0f} ({} / {})\n", h ? "Horizontal" : "Vertical", m.deflection * kDeg,
-                  m.switchAngle * kDeg, h ? "rudder" : "stern planes", h ? "heading" : "pitch");
+      fmt::format("{} zig-zag {:.0f}/{:.0f} ({} / {})\n", h ? "Horizontal" : "Vertical", m.deflection * kDegPerRad,
+                  m.switchAngle * kDegPerRad, h ? "rudder" : "stern planes", h ? "heading" : "pitch");
   if (m.initialTurningTime) s += fmt::format("  initial turning time t_a  {:.2f} s\n", *m.initialTurningTime);
   if (m.period) s += fmt::format("  period (1st to 3rd execute) {:.2f} s\n", *m.period);
   for (std::size_t i = 0; i < m.overshootAngles.size(); ++i)
     s += fmt::format(
-        "  overshoot {}: {:.2f} deg, {:.2f} s after the execute{}\n", i + 1, m.overshootAngles[i] * kDeg,
+        "  overshoot {}: {:.2f} deg, {:.2f} s after the execute{}\n", i + 1, m.overshootAngles[i] * kDegPerRad,
         m.overshootTimes[i],
         i < m.depthOvershoots.size() ? fmt::format(", depth overshoot {:.3f} m", m.depthOvershoots[i]) : "");
   for (const auto& w : r.warnings) s += "  warning: " + w + "\n";
@@ -278,8 +280,8 @@ std::string pullOutSummary(const PullOutResult& r) {
   return fmt::format(
       "Pull-out from ±{:.1f} deg rudder\n  yaw rate in the turn      {:+.4f} / {:+.4f} deg/s\n"
       "  residual after release    {:+.4f} / {:+.4f} deg/s\n  {}\n",
-      m.rudder * kDeg, m.yawRateBefore[0] * kDeg, m.yawRateBefore[1] * kDeg, m.residualYawRate[0] * kDeg,
-      m.residualYawRate[1] * kDeg,
+      m.rudder * kDegPerRad, m.yawRateBefore[0] * kDegPerRad, m.yawRateBefore[1] * kDegPerRad,
+      m.residualYawRate[0] * kDegPerRad, m.residualYawRate[1] * kDegPerRad,
       m.stable
           ? "residual yaw rates vanish: straight-line stable"
           : "residual yaw rates remain: straight-line UNSTABLE (the boat keeps turning with the rudder amidships)");
@@ -290,14 +292,15 @@ std::string spiralSummary(const SpiralResult& r) {
       "Spiral (Dieudonné): steady yaw rate r' = rL/U against rudder\n  rudder_deg   down-branch r'   up-branch r'\n";
   std::map<long, std::pair<double, double>> rows;
   for (const auto& p : r.points) {
-    auto& row = rows.try_emplace(std::lround(p.rudder * kDeg * 100), NAN, NAN).first->second;
+    auto& row = rows.try_emplace(std::lround(p.rudder * kDegPerRad * 100), NAN, NAN).first->second;
     (p.branch < 0 ? row.first : row.second) = p.yawRatePrime;
   }
   auto cell = [](double r) { return std::isnan(r) ? fmt::format("{:>12}", "-") : fmt::format("{:+12.4f}", r); };
   for (const auto& [k, v] : rows)
     s += fmt::format("  {:+8.2f}    {}    {}\n", k / 100.0, cell(v.first), cell(v.second));
-  s += r.hysteresis ? fmt::format("  hysteresis loop {:.1f} deg wide: straight-line UNSTABLE\n", r.loopWidth * kDeg)
-                    : std::string("  no hysteresis loop: straight-line stable\n");
+  s += r.hysteresis
+           ? fmt::format("  hysteresis loop {:.1f} deg wide: straight-line UNSTABLE\n", r.loopWidth * kDegPerRad)
+           : std::string("  no hysteresis loop: straight-line stable\n");
   return s;
 }
 

@@ -12,6 +12,7 @@
 
 #include "manta/cfd/panel_method.hpp"
 #include "manta/cfd/viscous.hpp"
+#include "manta/common/units.hpp"
 #include "test_support.hpp"
 
 using namespace manta::cfd;
@@ -60,7 +61,7 @@ TEST(Captive, BareHullSymmetryArmLimitAndMunk) {
   potential.hullViscousLift = false;
   auto solver = makePanelCaptiveSolver(v, potential, kRef);
   CaptiveCondition p{"drift", 3.0}, m{"drift", 3.0};
-  p.drift = 4 * M_PI / 180;
+  p.drift = 4 * manta::kRadPerDeg;
   m.drift = -p.drift;
   const auto rp = solver->run(p), rm = solver->run(m);
   EXPECT_NEAR(rp.loads[0], rm.loads[0], 1e-9 * std::abs(rp.loads[0]));
@@ -90,7 +91,7 @@ TEST(Captive, FittedBareHullCoefficientsAreMunkAndCrossFlow) {
   std::vector<CaptiveCondition> sweep;
   for (int d = -14; d <= 14; d += 2) {
     CaptiveCondition c{"drift", 3.0};
-    c.drift = d * M_PI / 180;
+    c.drift = d * manta::kRadPerDeg;
     sweep.push_back(c);
   }
   const auto results = runMatrix(*solver, sweep, kRef, "");
@@ -200,7 +201,7 @@ TEST(Captive, BareHullViscousLiftGivesSideForceAndYawDamping) {
   with.hopkinsCrossFlow = without.hopkinsCrossFlow = false;
   without.hullViscousLift = false;
   CaptiveCondition p{"drift", 3.0};
-  p.drift = M_PI / 180;
+  p.drift = manta::kRadPerDeg;
   const double added = makePanelCaptiveSolver(v, with, kRef)->run(p).prime[1] -
                        makePanelCaptiveSolver(v, without, kRef)->run(p).prime[1];
   EXPECT_TRUE(manta::test::relNear(added / -std::sin(p.drift), -2 * k * S0 / std::pow(kRef.length, 2), 1e-3));
@@ -255,8 +256,8 @@ TEST(Captive, RudderInDriftSuperposesInPotentialFlow) {
   const Vehicle v = suboffPreset("AFF-8");
   auto s = makePanelCaptiveSolver(v, potentialOnly(MeshOptions::forPanelCount(v, 1500)), kRef);
   CaptiveCondition drift{"drift", 3.3436}, rudder{"rudder", 3.3436}, both{"rudder", 3.3436}, tow{"straight", 3.3436};
-  drift.drift = both.drift = 6 * M_PI / 180;
-  rudder.rudder = both.rudder = 10 * M_PI / 180;
+  drift.drift = both.drift = 6 * manta::kRadPerDeg;
+  rudder.rudder = both.rudder = 10 * manta::kRadPerDeg;
   const auto d = s->run(drift), r = s->run(rudder), b = s->run(both), t = s->run(tow);
   for (int k : {1, 5}) {
     const double superposed = d.prime[k] + r.prime[k] - t.prime[k];
@@ -271,8 +272,8 @@ TEST(Captive, RudderInDriftSuperposesInPotentialFlow) {
 TEST(Captive, TailInHullWakeActsOnTheCrossFlowShareOnly) {
   auto [a, b] = aff8WithAndWithoutTailWake();
   CaptiveCondition rudder{"rudder", 3.3436}, drift{"drift", 3.0};
-  rudder.rudder = 10 * M_PI / 180;
-  drift.drift = 6 * M_PI / 180;
+  rudder.rudder = 10 * manta::kRadPerDeg;
+  drift.drift = 6 * manta::kRadPerDeg;
   const auto ra = a->run(rudder), rb = b->run(rudder);
   for (int k = 0; k < 6; ++k) EXPECT_NEAR(ra.prime[k], rb.prime[k], 1e-12) << k;
   const auto da = a->run(drift), db = b->run(drift);

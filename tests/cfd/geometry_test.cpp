@@ -7,13 +7,13 @@
 
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/units.hpp"
 #include "test_support.hpp"
 
 using namespace manta::cfd;
 using manta::test::relNear;
 
 namespace {
-constexpr double kFt = 0.3048;
 Vehicle withHull(std::unique_ptr<HullProfile> h) {
   Vehicle v;
   v.name = "test";
@@ -31,12 +31,12 @@ TEST(Geometry, SuboffHullMatchesGrovesAndRoddy) {
   EXPECT_TRUE(relNear(I.lcbAftOfNose, 2.008606, 1e-5));
   EXPECT_TRUE(relNear(I.wettedArea, 5.988264, 1e-5));
   EXPECT_NEAR(hull->length(), 4.3561, 1e-4);
-  const double Rmax = 0.8333333 * kFt;
-  EXPECT_NEAR(hull->radius(0.7 * kFt) / Rmax, 0.70743, 5e-5);
-  EXPECT_NEAR(hull->radius(12.6 * kFt) / Rmax, 0.55025, 5e-5);
-  EXPECT_NEAR(hull->radius(13.979167 * kFt) / kFt, 0.0979167, 1e-6);
+  const double Rmax = 0.8333333 * manta::kMetrePerFoot;
+  EXPECT_NEAR(hull->radius(0.7 * manta::kMetrePerFoot) / Rmax, 0.70743, 5e-5);
+  EXPECT_NEAR(hull->radius(12.6 * manta::kMetrePerFoot) / Rmax, 0.55025, 5e-5);
+  EXPECT_NEAR(hull->radius(13.979167 * manta::kMetrePerFoot) / manta::kMetrePerFoot, 0.0979167, 1e-6);
   for (double x : {3.333333, 10.645833, 13.979167})  // continuous at the junctions
-    EXPECT_NEAR(hull->radius(x * kFt - 1e-9), hull->radius(x * kFt + 1e-9), 1e-6);
+    EXPECT_NEAR(hull->radius(x * manta::kMetrePerFoot - 1e-9), hull->radius(x * manta::kMetrePerFoot + 1e-9), 1e-6);
 }
 
 TEST(Geometry, MeshVolumesMatchPublishedValues) {
@@ -87,7 +87,8 @@ TEST(Geometry, SailVolumeMatchesItsEquations) {
   // cap ∫ (π/4) Z1^2 dx, with y_root from y^2 + Z1^2 = R^2.
   const auto hull = suboffHull();
   const Section sail = sectionFromName("suboff_sail");
-  const double le = 3.032986 * kFt, c = (4.241319 - 3.032986) * kFt, base = 1.507813 * kFt;
+  const double le = 3.032986 * manta::kMetrePerFoot, c = (4.241319 - 3.032986) * manta::kMetrePerFoot,
+               base = 1.507813 * manta::kMetrePerFoot;
   double V = 0;
   const int n = 20000;
   for (int i = 0; i < n; ++i) {
@@ -117,13 +118,13 @@ TEST(Geometry, TrailingEdgesAreMarked) {
   // The sail's trailing edge is its aftmost point.
   double sMax = 0;
   for (const auto& e : m.trailingEdges[0].edges) sMax = std::max(sMax, -m.vertices[e[0]].x());
-  EXPECT_NEAR(sMax, 4.241319 * kFt, 1e-6);
+  EXPECT_NEAR(sMax, 4.241319 * manta::kMetrePerFoot, 1e-6);
 }
 
 // Spec §1.2: δr > 0 puts the trailing edge to port; δs > 0 puts it down.
 TEST(Geometry, DeflectionSignsFollowTheSpec) {
   Vehicle v = suboffPreset("AFF-8");
-  for (auto& w : v.wings) w.deflection = 10 * M_PI / 180;
+  for (auto& w : v.wings) w.deflection = 10 * manta::kRadPerDeg;
   const auto m = buildMesh(v, {40, 16, 8, 4});
   for (const auto& te : m.trailingEdges) {
     const Eigen::Vector3d tip = m.vertices[te.edges.back()[1]];
@@ -164,7 +165,7 @@ TEST(Geometry, SectionalWidthsSeeTheSail) {
     if (std::abs(sec.s[i] - 1.1) < 0.03) hMid = sec.h[i], bMid = sec.b[i];
   EXPECT_NEAR(bMid, 0.508, 1e-3);  // breadth = diameter at the sail
   EXPECT_GT(hMid, 0.508 + 0.2);    // height includes the sail
-  EXPECT_LT(hMid, 0.254 + 1.5625 * kFt + 1e-3);
+  EXPECT_LT(hMid, 0.254 + 1.5625 * manta::kMetrePerFoot + 1e-3);
 }
 
 // The STL has one named solid per body (hull, each wing with its caps) and together they
@@ -241,7 +242,7 @@ TEST(Geometry, CaptiveMatrixFromToml) {
   ASSERT_EQ(m.size(), 8u);
   EXPECT_EQ(m[0].test, "straight");
   EXPECT_EQ(m[1].test, "drift");
-  EXPECT_NEAR(m[1].drift, -8 * M_PI / 180, 1e-15);
+  EXPECT_NEAR(m[1].drift, -8 * manta::kRadPerDeg, 1e-15);
   EXPECT_DOUBLE_EQ(m[7].speed, 3.0);
   auto refuses = [](const std::string& text, const std::string& pattern) {
     const std::string f = testing::TempDir() + "/matrix_bad.toml";
@@ -268,14 +269,14 @@ TEST(Geometry, CaptiveMatrixFromToml) {
     const auto m = readCaptiveMatrix(f);
     ASSERT_EQ(m.size(), 5u);
     EXPECT_EQ(m[0].test, "rudder");
-    EXPECT_NEAR(m[0].rudder, -5 * M_PI / 180, 1e-15);
+    EXPECT_NEAR(m[0].rudder, -5 * manta::kRadPerDeg, 1e-15);
     EXPECT_EQ(m[0].drift, 0.0);
-    EXPECT_NEAR(m[1].rudder, 5 * M_PI / 180, 1e-15);  // the swept key varies fastest
-    EXPECT_NEAR(m[2].drift, 6 * M_PI / 180, 1e-15);
-    EXPECT_NEAR(m[3].rudder, 5 * M_PI / 180, 1e-15);
-    EXPECT_NEAR(m[3].drift, 6 * M_PI / 180, 1e-15);
-    EXPECT_NEAR(m[4].sternPlanes, 5 * M_PI / 180, 1e-15);
-    EXPECT_NEAR(m[4].incidence, 4 * M_PI / 180, 1e-15);
+    EXPECT_NEAR(m[1].rudder, 5 * manta::kRadPerDeg, 1e-15);  // the swept key varies fastest
+    EXPECT_NEAR(m[2].drift, 6 * manta::kRadPerDeg, 1e-15);
+    EXPECT_NEAR(m[3].rudder, 5 * manta::kRadPerDeg, 1e-15);
+    EXPECT_NEAR(m[3].drift, 6 * manta::kRadPerDeg, 1e-15);
+    EXPECT_NEAR(m[4].sternPlanes, 5 * manta::kRadPerDeg, 1e-15);
+    EXPECT_NEAR(m[4].incidence, 4 * manta::kRadPerDeg, 1e-15);
   }
   // A negative radius is the rotation of the other sense.
   {

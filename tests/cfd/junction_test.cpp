@@ -6,18 +6,18 @@
 #include "manta/cfd/captive.hpp"
 #include "manta/cfd/mesh.hpp"
 #include "manta/cfd/panel_method.hpp"
+#include "manta/common/units.hpp"
 #include "test_support.hpp"
 
 using namespace manta::cfd;
 
 namespace {
 const CaptiveReference kRef{998.13, 1.0e-6, 4.261, 2.013};
-constexpr double kDeg = M_PI / 180;
 
 // Z'w of a vehicle from the potential flow alone at 2° incidence.
 double zw(const Vehicle& v, int panels) {
   const PanelSolver s(buildMesh(v, MeshOptions::forPanelCount(v, panels)));
-  const double U = 3, a = 2 * kDeg, rho = kRef.rho, L = kRef.length;
+  const double U = 3, a = 2 * manta::kRadPerDeg, rho = kRef.rho, L = kRef.length;
   const Eigen::Vector3d O(-kRef.originAftOfNose, 0, 0), V(U * std::cos(a), 0, U * std::sin(a));
   const auto F = s.motionLoads(s.steadyMotion(V, Eigen::Vector3d::Zero(), O), V, Eigen::Vector3d::Zero(), rho, O);
   return F[2] / (0.5 * rho * U * U * L * L) / std::sin(a);
@@ -109,16 +109,16 @@ TEST(Junction, Aff8CaptiveTestsConvergeAndMirror) {
   };
   std::vector<Case> cases;
   CaptiveCondition c{"drift", 3.0};
-  c.drift = 10 * kDeg;
+  c.drift = 10 * manta::kRadPerDeg;
   cases.push_back({c, {1, 5}});
   c = {"incidence", 3.0};
-  c.incidence = 10 * kDeg;
+  c.incidence = 10 * manta::kRadPerDeg;
   cases.push_back({c, {2, 4}});
   c = {"rudder", 3.3436};
-  c.rudder = 10 * kDeg;
+  c.rudder = 10 * manta::kRadPerDeg;
   cases.push_back({c, {1, 5}});
   c = {"stern_planes", 3.3436};
-  c.sternPlanes = 10 * kDeg;
+  c.sternPlanes = 10 * manta::kRadPerDeg;
   cases.push_back({c, {2, 4}});
   c = {"arm_yaw", 3.0};
   c.armRadius = 10;
@@ -133,14 +133,14 @@ TEST(Junction, Aff8CaptiveTestsConvergeAndMirror) {
           << k.c.test << " load " << i << ": " << ra.prime[i] << " vs " << rb.prime[i];
   }
   CaptiveCondition p{"drift", 3.0}, m{"drift", 3.0};
-  p.drift = 6 * kDeg;
+  p.drift = 6 * manta::kRadPerDeg;
   m.drift = -p.drift;
   const auto rp = a->run(p), rm = a->run(m);
   EXPECT_NEAR(rp.prime[1], -rm.prime[1], 1e-9 * std::abs(rp.prime[1]));
   EXPECT_NEAR(rp.prime[5], -rm.prime[5], 1e-9 * std::abs(rp.prime[5]));
   EXPECT_NEAR(rp.prime[2], rm.prime[2], 1e-9 * std::abs(rp.prime[2]));  // the sail's vertical force is even in β
   CaptiveCondition rudder{"rudder", 3.3436}, back{"rudder", 3.3436};
-  rudder.rudder = 10 * kDeg;
+  rudder.rudder = 10 * manta::kRadPerDeg;
   back.rudder = -rudder.rudder;
   const auto r1 = a->run(rudder), r2 = a->run(back);
   EXPECT_NEAR(r1.prime[1], -r2.prime[1], 1e-9 * std::abs(r1.prime[1]));
@@ -159,7 +159,7 @@ TEST(Junction, Aff8CaptiveTestsConvergeAndMirror) {
 // for 10°); with one-sided stencils it converges (0.0033, 0.0034, 0.0032).
 TEST(Junction, HullLoadsConvergeUnderAnAttachedWake) {
   const Vehicle v = suboffPreset("AFF-8");
-  const double U = 3, b = 10 * kDeg, rho = kRef.rho, L = kRef.length;
+  const double U = 3, b = 10 * manta::kRadPerDeg, rho = kRef.rho, L = kRef.length;
   const Eigen::Vector3d O(-kRef.originAftOfNose, 0, 0), V(U * std::cos(b), -U * std::sin(b), 0);
   auto hullZ = [&](int panels, WakeModel wake) {
     const auto mesh = buildMesh(v, MeshOptions::forPanelCount(v, panels));
@@ -191,7 +191,7 @@ TEST(Junction, OnsetFlowWakesMirrorAndReachTheStraightTow) {
   o.wake = WakeModel::OnsetFlow;
   auto s = makePanelCaptiveSolver(v, o, kRef);
   CaptiveCondition p{"drift", 3.0}, m{"drift", 3.0}, arm{"arm_yaw", 3.0}, tow{"straight", 3.0};
-  p.drift = 6 * kDeg;
+  p.drift = 6 * manta::kRadPerDeg;
   m.drift = -p.drift;
   arm.armRadius = 1e8;  // r′ = 4e-8: the rotary loads (Y′r r′ ≈ 3e-10) are below the bound
   const auto rp = s->run(p), rm = s->run(m), ra = s->run(arm), rt = s->run(tow);
@@ -236,8 +236,8 @@ TEST(Junction, Aff8CorrectedLoadsConverge) {
   fine.mesh = MeshOptions::forPanelCount(v, 4000);
   auto a = makePanelCaptiveSolver(v, coarse, kRef), b = makePanelCaptiveSolver(v, fine, kRef);
   CaptiveCondition drift{"drift", 3.0}, incidence{"incidence", 3.0}, yaw{"arm_yaw", 3.0}, pitch{"arm_pitch", 3.0};
-  drift.drift = 10 * kDeg;
-  incidence.incidence = 10 * kDeg;
+  drift.drift = 10 * manta::kRadPerDeg;
+  incidence.incidence = 10 * manta::kRadPerDeg;
   yaw.armRadius = pitch.armRadius = 10;
   for (const auto& [c, loads] :
        {std::pair{drift, std::vector<int>{1, 5}}, {incidence, {2, 4}}, {yaw, {1, 5}}, {pitch, {2, 4}}}) {

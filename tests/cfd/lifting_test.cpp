@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "manta/cfd/panel_method.hpp"
+#include "manta/common/units.hpp"
 #include "test_support.hpp"
 
 using namespace manta::cfd;
@@ -40,7 +41,7 @@ double helmbold(double A) { return 2 * M_PI * A / (2 + std::sqrt(A * A + 4)); }
 // within 5 % of Helmbold's formula C_Lα = 2πA / (2 + sqrt(A² + 4)); the Trefftz-plane lift
 // agrees with it.
 TEST(LiftingSurface, RectangularWingLiftSlopeMatchesHelmbold) {
-  const double a = 2 * M_PI / 180;
+  const double a = 2 * manta::kRadPerDeg;
   for (double A : {1.0, 2.0, 4.0, 6.0}) {
     const auto r = runWing(A, false, "naca0012", a, 24, 24);
     std::printf("A = %.0f: C_La pressure %.4f, Trefftz %.4f, Helmbold %.4f\n", A, r.CLpressure / a, r.CLtrefftz / a,
@@ -57,7 +58,7 @@ TEST(LiftingSurface, RectangularWingLiftSlopeMatchesHelmbold) {
 // An elliptic wing's induced drag is close to C_L² / (π A) (span efficiency 1).
 TEST(LiftingSurface, EllipticWingInducedDrag) {
   const double A = 6.0;
-  const auto e = runWing(A, true, "naca0006", 4 * M_PI / 180, 16, 24);
+  const auto e = runWing(A, true, "naca0006", 4 * manta::kRadPerDeg, 16, 24);
   const double ideal = e.CLtrefftz * e.CLtrefftz / (M_PI * A);
   std::printf("elliptic A = 6: C_L %.4f, C_Di %.5f, C_L^2/(pi A) %.5f, e = %.3f\n", e.CLtrefftz, e.CDi, ideal,
               ideal / e.CDi);
@@ -69,7 +70,7 @@ TEST(LiftingSurface, EllipticWingInducedDrag) {
 // loads of the same wing rotated into the onset flow, whose body-axis wake lies along the
 // same line (solved directly); and it differs from the planar wake at second order.
 TEST(LiftingSurface, OnsetFlowWakeEqualsRotatedWing) {
-  const double alpha = 10 * M_PI / 180, U = 1, rho = 1;
+  const double alpha = 10 * manta::kRadPerDeg, U = 1, rho = 1;
   const auto mesh = isolatedWingMesh(
       4.0, [](double) { return 1.0; }, 0.0, sectionFromName("naca0012"), 10, 10);
   const Eigen::Vector3d V = U * Eigen::Vector3d(std::cos(alpha), 0, std::sin(alpha));  // body velocity
@@ -104,7 +105,7 @@ TEST(LiftingSurface, OnsetFlowWakeEqualsRotatedWing) {
 // edge is singular, and the lift of the acyclic part falls with the panel size (0.113, 0.047,
 // 0.033 of the Kutta lift at 12², 24², 32² panels).
 TEST(LiftingSurface, ScaledCirculationScalesTheLift) {
-  const double alpha = 4 * M_PI / 180, rho = 1;
+  const double alpha = 4 * manta::kRadPerDeg, rho = 1;
   const Eigen::Vector3d V(std::cos(alpha), 0, std::sin(alpha)), zero = Eigen::Vector3d::Zero();
   struct Lift {
     double pressure, trefftz;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "manta/common/units.hpp"
 #include "test_support.hpp"
 
 using namespace manta::cfd;
@@ -97,7 +98,7 @@ TEST(PanelMethod, AddedMassOfSphereAndSpheroids) {
 TEST(PanelMethod, DAlembertAndMunkMoment) {
   const double rho = 1000, U = 2.0, LoD = 5.0, D = 1.0, L = LoD * D;
   const PanelSolver solver(buildMesh(body(L, D), {80, 32, 4, 2}));
-  const double beta = 10 * M_PI / 180;
+  const double beta = 10 * manta::kRadPerDeg;
   // Body moving at (U cos β, −U sin β·...): onset flow seen by the body is −(u, v, 0).
   const Eigen::Vector3d bodyVelocity(U * std::cos(beta), -U * std::sin(beta), 0);
   const Eigen::Vector3d V = -bodyVelocity;
@@ -176,7 +177,7 @@ TEST(PanelMethod, RotatingArmSpheroid) {
   EXPECT_LT(Nmax, 1e-6 * std::abs(Yexact) * L);                     // symmetric: no yaw moment about the centre
   const PanelSolver solver(buildMesh(body(L, D), {80, 32, 4, 2}));
   // Drift plus a very large radius: the loads tend to those of the straight tow.
-  const double beta = 6 * M_PI / 180;
+  const double beta = 6 * manta::kRadPerDeg;
   const Eigen::Vector3d Vd(U * std::cos(beta), -U * std::sin(beta), 0);
   const auto tow = solver.motionLoads(solver.steadyMotion(Vd, Eigen::Vector3d::Zero(), centre), Vd,
                                       Eigen::Vector3d::Zero(), rho, centre);
@@ -194,7 +195,7 @@ TEST(PanelMethod, RotatingArmSpheroid) {
 TEST(PanelMethod, CruciformSymmetryOfAppendedHull) {
   const Vehicle v = suboffPreset("AFF-3");
   const PanelSolver solver(buildMesh(v, MeshOptions::forPanelCount(v, 2000)));
-  const double rho = 998.13, U = 3, a = 2 * M_PI / 180;
+  const double rho = 998.13, U = 3, a = 2 * manta::kRadPerDeg;
   const Eigen::Vector3d origin(-2.013, 0, 0), Vw(U * std::cos(a), 0, U * std::sin(a)),
       Vv(U * std::cos(a), U * std::sin(a), 0);
   const auto Fw = solver.motionLoads(solver.steadyMotion(Vw, Eigen::Vector3d::Zero(), origin), Vw,

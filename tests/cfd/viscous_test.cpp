@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "manta/common/units.hpp"
 #include "test_support.hpp"
 
 using namespace manta::cfd;
@@ -224,7 +225,7 @@ TEST(Viscous, ViscousCirculationFactor) {
   // mid-chord point meets the hull (scanned here on a 1e-5 ft grid).
   const Vehicle v = suboffPreset("AFF-3");
   const auto& fin = v.wings.front();
-  const double ft = 0.3048;
+  const double ft = manta::kMetrePerFoot;
   double r0 = 0;
   while (r0 < 0.833333 * ft && r0 < v.hull->radius((13.146284 - 0.5 * (0.88859 - 0.466308 * r0 / ft)) * ft))
     r0 += 1e-5 * ft;

@@ -8,11 +8,11 @@
 #include <regex>
 
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/units.hpp"
 
 using namespace manta::coefficients;
 
 namespace {
-constexpr double kDeg = M_PI / 180;
 const double L = 4.261;
 
 // A table synthesised from known coefficients in the extraction's model forms.
@@ -23,7 +23,7 @@ ForceTable synthetic(double noise, unsigned seed) {
   ForceTable t;
   t.source = "synthetic";
   for (int d = -14; d <= 14; d += 2) {
-    ForceRow r{"drift", 3.0, d * kDeg};
+    ForceRow r{"drift", 3.0, d * manta::kRadPerDeg};
     const double v = -std::sin(r.drift);
     r.prime[1] = -0.0305 * v - 0.084 * odd(v) + e(rng);
     r.prime[5] = -0.0149 * v + 0.0033 * odd(v) + e(rng);
@@ -39,7 +39,7 @@ ForceTable synthetic(double noise, unsigned seed) {
   }
   for (int d = -10; d <= 10; d += 5) {
     ForceRow r{"rudder", 3.3436};
-    r.rudder = d * kDeg;
+    r.rudder = d * manta::kRadPerDeg;
     r.prime[1] = 0.0059 * r.rudder + 0.002 * odd(r.rudder) + e(rng);
     r.prime[5] = -0.0022 * r.rudder - 0.0009 * odd(r.rudder) + e(rng);
     t.rows.push_back(r);
@@ -111,7 +111,7 @@ TEST(Extraction, ReadsTheCaptiveCsvAndCountsARepeatOnce) {
   const auto t = readForceTable(f);
   ASSERT_EQ(t.rows.size(), 2u);
   EXPECT_DOUBLE_EQ(t.rows[0].prime[1], 0.0011);
-  EXPECT_NEAR(t.rows[0].drift, 2 * kDeg, 1e-15);
+  EXPECT_NEAR(t.rows[0].drift, 2 * manta::kRadPerDeg, 1e-15);
 }
 
 // Bad tables name the file, the place and the fault.
@@ -141,7 +141,7 @@ TEST(Extraction, BadTablesAreRefused) {
   ForceTable few;
   few.source = "few.csv";
   for (int d : {-2, 2}) {
-    ForceRow r{"drift", 3.0, d * kDeg};
+    ForceRow r{"drift", 3.0, d * manta::kRadPerDeg};
     few.rows.push_back(r);
   }
   ExtractionOptions o;
@@ -198,8 +198,8 @@ TEST(Extraction, JointFitOfOneEquation) {
   auto odd = [](double x) { return x * std::abs(x); };
   for (int d = -8; d <= 8; d += 4)
     for (int r = -10; r <= 10; r += 5) {
-      ForceRow row{"drift", 3.0, d * kDeg};
-      row.rudder = r * kDeg;
+      ForceRow row{"drift", 3.0, d * manta::kRadPerDeg};
+      row.rudder = r * manta::kRadPerDeg;
       const double v = -std::sin(row.drift);
       row.prime[5] = -0.0149 * v + 0.0033 * odd(v) - 0.0022 * row.rudder - 0.0009 * odd(row.rudder);
       mixed.rows.push_back(row);
@@ -216,7 +216,7 @@ TEST(Extraction, CubicFormForTheOddEvenComparison) {
   ForceTable t;
   t.source = "cubic";
   for (int d = -14; d <= 14; d += 2) {
-    ForceRow r{"drift", 3.0, d * kDeg};
+    ForceRow r{"drift", 3.0, d * manta::kRadPerDeg};
     const double v = -std::sin(r.drift);
     r.prime[1] = -0.03 * v - 0.5 * v * v * v;
     t.rows.push_back(r);
@@ -241,13 +241,13 @@ TEST(Extraction, CombinedRunsStayOutOfSweepsAndTwoSidedArmsFitAnOffset) {
   ExtractionOptions o;
   o.length = L;
   ForceTable t = synthetic(0.0, 1);
-  ForceRow combined{"rudder", 3.3436, 6 * kDeg};
-  combined.rudder = 10 * kDeg;
+  ForceRow combined{"rudder", 3.3436, 6 * manta::kRadPerDeg};
+  combined.rudder = 10 * manta::kRadPerDeg;
   combined.prime[1] = 1.0;  // far off any sweep's model
   t.rows.push_back(combined);
   combined.test = "drift";
   t.rows.push_back(combined);
-  ForceRow armInIncidence{"arm_yaw", 3.0, 0, 4 * kDeg, 12};
+  ForceRow armInIncidence{"arm_yaw", 3.0, 0, 4 * manta::kRadPerDeg, 12};
   armInIncidence.prime[1] = armInIncidence.prime[5] = 1.0;
   t.rows.push_back(armInIncidence);
   const auto c = extractCoefficients(t, o);

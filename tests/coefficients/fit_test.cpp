@@ -5,13 +5,15 @@
 #include <cmath>
 #include <random>
 
+#include "manta/common/units.hpp"
+
 using namespace manta::coefficients;
 
 namespace {
 // A drift sweep: v' = −sin β for β = −14°…14° every 2° (the seed's matrix).
 std::vector<double> driftSweep() {
   std::vector<double> v;
-  for (int d = -14; d <= 14; d += 2) v.push_back(-std::sin(d * M_PI / 180));
+  for (int d = -14; d <= 14; d += 2) v.push_back(-std::sin(d * manta::kRadPerDeg));
   return v;
 }
 std::vector<double> oddSquare(const std::vector<double>& v) {
@@ -32,7 +34,7 @@ TEST(Fit, LinearModelRecoversExactCoefficients) {
   EXPECT_NEAR(r.rSquared, 1.0, 1e-12);
   EXPECT_EQ(r.points, 15);
   EXPECT_TRUE(r.converged);
-  EXPECT_NEAR(r.xMin, -std::sin(14 * M_PI / 180), 1e-15);
+  EXPECT_NEAR(r.xMin, -std::sin(14 * manta::kRadPerDeg), 1e-15);
   // Dense QR and sparse normal Cholesky (CHOLMOD) agree.
   FitOptions sparse;
   sparse.linearSolver = FitOptions::LinearSolver::SparseNormalCholesky;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "manta/common/units.hpp"
 #include "manta/eom/simulator.hpp"
 #include "test_support.hpp"
 
@@ -34,7 +35,7 @@ TEST(Hydrostatics, PitchOscillatesAtTheAnalyticFrequency) {
   ASSERT_NEAR(IyyG, 9.0, 1e-12);
   const double omega = std::sqrt(W * BG / IyyG);
   StateVector x0 = StateVector::Zero();
-  x0[idx::theta] = 0.5 * M_PI / 180;  // small amplitude: the sin θ nonlinearity shifts ω by θ²/16 ~ 1e-6
+  x0[idx::theta] = 0.5 * manta::kRadPerDeg;  // small amplitude: the sin θ nonlinearity shifts ω by θ²/16 ~ 1e-6
   manta::test::IdleController idle;
   IntegratorOptions opt;
   opt.relativeTolerance = 1e-10;

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "manta/common/units.hpp"
 #include "manta/maneuvers/maneuvers.hpp"
 #include "manta/maneuvers/report.hpp"
 #include "manta/maneuvers/stability.hpp"
@@ -22,13 +23,13 @@ TEST(TurningCircle, SmallRudderMatchesTheLinearSteadyTurn) {
   o.duration = 400;
   o.depthKeeping.enabled = false;
   o.integrator.relativeTolerance = 1e-9;
-  const double rudder = 1.0 * M_PI / 180;
+  const double rudder = 1.0 * manta::kRadPerDeg;
   const auto r = turningCircle(model, rudder, o);
   const auto lin = linearSteadyTurn(s, rudder);
   ASSERT_TRUE(r.metrics.steady);
   std::printf("D/L simulated %.5f, linear %.5f; drift simulated %.5f deg, linear %.5f deg\n",
-              r.metrics.steadyDiameter / s.reference.length, lin.diameterOverLength, r.metrics.driftAngle * 180 / M_PI,
-              lin.driftAngle * 180 / M_PI);
+              r.metrics.steadyDiameter / s.reference.length, lin.diameterOverLength,
+              r.metrics.driftAngle * manta::kDegPerRad, lin.driftAngle * manta::kDegPerRad);
   EXPECT_TRUE(relNear(r.metrics.steadyDiameter / s.reference.length, lin.diameterOverLength, 0.01));
   EXPECT_TRUE(relNear(r.metrics.driftAngle, lin.driftAngle, 0.01));
   EXPECT_EQ(r.metrics.turnDirection, -1);  // δr > 0 (trailing edge to port) turns to port
@@ -39,7 +40,7 @@ TEST(TurningCircle, NpsMetricsAreConsistent) {
   ManeuverOptions o;
   o.speed = 1.885;
   o.duration = 400;
-  const auto r = turningCircle(model, 20 * M_PI / 180, o);
+  const auto r = turningCircle(model, 20 * manta::kRadPerDeg, o);
   const auto& m = r.metrics;
   ASSERT_TRUE(m.advance && m.transfer && m.tacticalDiameter);
   EXPECT_TRUE(m.steady);
@@ -58,11 +59,11 @@ TEST(TurningCircle, MetricsConvergeWithToleranceAndRepeatExactly) {
   ManeuverOptions o;
   o.speed = 3.3439;
   o.duration = 600;
-  auto a = turningCircle(model, 20 * M_PI / 180, o);
+  auto a = turningCircle(model, 20 * manta::kRadPerDeg, o);
   ManeuverOptions tight = o;
   tight.integrator.relativeTolerance /= 10;
   tight.integrator.absoluteTolerance /= 10;
-  auto b = turningCircle(model, 20 * M_PI / 180, tight);
+  auto b = turningCircle(model, 20 * manta::kRadPerDeg, tight);
   const auto &ma = a.metrics, &mb = b.metrics;
   EXPECT_TRUE(relNear(*ma.advance, *mb.advance, 1e-3));
   EXPECT_TRUE(relNear(*ma.transfer, *mb.transfer, 1e-3));
@@ -71,7 +72,7 @@ TEST(TurningCircle, MetricsConvergeWithToleranceAndRepeatExactly) {
   EXPECT_TRUE(relNear(ma.driftAngle, mb.driftAngle, 1e-3));
   EXPECT_TRUE(relNear(ma.steadyHeel, mb.steadyHeel, 1e-3));
   EXPECT_TRUE(relNear(ma.speedRatio, mb.speedRatio, 1e-3));
-  auto c = turningCircle(model, 20 * M_PI / 180, o);
+  auto c = turningCircle(model, 20 * manta::kRadPerDeg, o);
   EXPECT_EQ(timeSeriesCsv(a.simulation), timeSeriesCsv(c.simulation));
   EXPECT_EQ(turningCircleJson(model, a, o), turningCircleJson(model, c, o));
 }
@@ -86,7 +87,7 @@ TEST(TurningCircle, TrackStaysOnTheSteadyCircle) {
   o.speed = 3.3439;
   o.duration = 600;
   o.depthKeeping.enabled = true;  // a level turn (with fixed planes the boat spirals in depth)
-  const auto r = turningCircle(model, 20 * M_PI / 180, o);
+  const auto r = turningCircle(model, 20 * manta::kRadPerDeg, o);
   std::vector<Eigen::Vector2d> p;
   for (const auto& s : r.simulation.samples)
     if (s.t >= 300) p.push_back({s.x[manta::eom::idx::x0], s.x[manta::eom::idx::y0]});

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "manta/common/units.hpp"
 #include "manta/maneuvers/maneuvers.hpp"
 #include "test_support.hpp"
 
@@ -20,10 +21,10 @@ ManeuverOptions optionsAt(double U) {
 // hysteresis loop, the two branches turning opposite ways with the rudder amidships.
 TEST(Spiral, UnstableSuboffShowsAHysteresisLoop) {
   const manta::eom::VehicleModel model(manta::test::suboff());
-  const auto r = spiral(model, 10 * M_PI / 180, 2 * M_PI / 180, 60, optionsAt(3.3439));
+  const auto r = spiral(model, 10 * manta::kRadPerDeg, 2 * manta::kRadPerDeg, 60, optionsAt(3.3439));
   ASSERT_TRUE(r.simulation.status.ok());
   EXPECT_TRUE(r.hysteresis);
-  EXPECT_GE(r.loopWidth, 2 * M_PI / 180);
+  EXPECT_GE(r.loopWidth, 2 * manta::kRadPerDeg);
   double down0 = 0, up0 = 0;
   for (const auto& p : r.points)
     if (std::abs(p.rudder) < 1e-12) (p.branch < 0 ? down0 : up0) = p.yawRatePrime;
@@ -33,14 +34,14 @@ TEST(Spiral, UnstableSuboffShowsAHysteresisLoop) {
 
 TEST(Spiral, StableNpsHasNoLoop) {
   const manta::eom::VehicleModel model(manta::test::nps());
-  const auto r = spiral(model, 10 * M_PI / 180, 2 * M_PI / 180, 60, optionsAt(1.885));
+  const auto r = spiral(model, 10 * manta::kRadPerDeg, 2 * manta::kRadPerDeg, 60, optionsAt(1.885));
   ASSERT_TRUE(r.simulation.status.ok());
   EXPECT_FALSE(r.hysteresis);
   // The steady yaw rate is an odd, single-valued function of the rudder.
   double plus = 0, minus = 0;
   for (const auto& p : r.points) {
-    if (std::abs(p.rudder - 10 * M_PI / 180) < 1e-12) plus = p.yawRatePrime;
-    if (std::abs(p.rudder + 10 * M_PI / 180) < 1e-12) minus = p.yawRatePrime;
+    if (std::abs(p.rudder - 10 * manta::kRadPerDeg) < 1e-12) plus = p.yawRatePrime;
+    if (std::abs(p.rudder + 10 * manta::kRadPerDeg) < 1e-12) minus = p.yawRatePrime;
   }
   EXPECT_LT(plus, -0.05);  // δr > 0 turns to port
   EXPECT_NEAR(plus, -minus, 0.02 * std::abs(plus));
@@ -52,16 +53,17 @@ TEST(Spiral, StableNpsHasNoLoop) {
 
 TEST(PullOut, SignsOfStability) {
   const manta::eom::VehicleModel nps(manta::test::nps());
-  EXPECT_TRUE(pullOut(nps, 15 * M_PI / 180, 150, 150, optionsAt(1.885)).metrics.stable);
+  EXPECT_TRUE(pullOut(nps, 15 * manta::kRadPerDeg, 150, 150, optionsAt(1.885)).metrics.stable);
   const manta::eom::VehicleModel suboff(manta::test::suboff());
-  const auto r = pullOut(suboff, 15 * M_PI / 180, 100, 100, optionsAt(3.3439));
+  const auto r = pullOut(suboff, 15 * manta::kRadPerDeg, 100, 100, optionsAt(3.3439));
   EXPECT_FALSE(r.metrics.stable);
   EXPECT_LT(r.metrics.residualYawRate[0] * r.metrics.residualYawRate[1], 0.0);  // keeps turning either way
 }
 
 TEST(Zigzag, HorizontalTwentyTwenty) {
   const manta::eom::VehicleModel model(manta::test::nps());
-  const auto r = zigzag(model, ZigzagPlane::Horizontal, 20 * M_PI / 180, 20 * M_PI / 180, 4, optionsAt(1.885));
+  const auto r =
+      zigzag(model, ZigzagPlane::Horizontal, 20 * manta::kRadPerDeg, 20 * manta::kRadPerDeg, 4, optionsAt(1.885));
   const auto& m = r.metrics;
   ASSERT_GE(m.executeTimes.size(), 4u);
   ASSERT_GE(m.overshootAngles.size(), 2u);
@@ -69,20 +71,21 @@ TEST(Zigzag, HorizontalTwentyTwenty) {
   for (std::size_t i = 1; i < m.executeTimes.size(); ++i) EXPECT_GT(m.executeTimes[i], m.executeTimes[i - 1]);
   for (double a : m.overshootAngles) {
     EXPECT_GT(a, 0.0);
-    EXPECT_LT(a, 20 * M_PI / 180);
+    EXPECT_LT(a, 20 * manta::kRadPerDeg);
   }
   ASSERT_TRUE(m.initialTurningTime);
   EXPECT_GT(*m.initialTurningTime, 0);
   // Reversal happens exactly at the switch heading (CVODE root finding).
   for (const auto& e : r.simulation.events)
     if (e.index == 0 || e.index == 1) {
-      EXPECT_NEAR(std::abs(e.x[manta::eom::idx::psi]), 20 * M_PI / 180, 1e-8);
+      EXPECT_NEAR(std::abs(e.x[manta::eom::idx::psi]), 20 * manta::kRadPerDeg, 1e-8);
     }
 }
 
 TEST(Zigzag, VerticalInPitch) {
   const manta::eom::VehicleModel model(manta::test::nps());
-  const auto r = zigzag(model, ZigzagPlane::Vertical, 10 * M_PI / 180, 5 * M_PI / 180, 4, optionsAt(1.885));
+  const auto r =
+      zigzag(model, ZigzagPlane::Vertical, 10 * manta::kRadPerDeg, 5 * manta::kRadPerDeg, 4, optionsAt(1.885));
   const auto& m = r.metrics;
   ASSERT_GE(m.overshootAngles.size(), 2u);
   ASSERT_GE(m.depthOvershoots.size(), 1u);
