@@ -103,3 +103,8 @@ add_test(NAME report_suboff_aff8 COMMAND sh -c "rm -rf report_aff8 && $<TARGET_F
 add_test(NAME report_nps COMMAND sh -c "rm -rf report_nps && $<TARGET_FILE:manta> report ${PROJECT_SOURCE_DIR}/data/vehicles/nps_auv2.json --out report_nps > report_nps.log && ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py report_nps vehicle,stability_margins,eigenvalues,turn_track,turn_histories,zigzag --screenshot report_nps.png"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(report_suboff_aff8 report_nps PROPERTIES TIMEOUT 600)
+
+# Every README/docs snippet of program output (a code block after <!-- output: manta ... -->) is what
+# the program prints today.
+add_test(NAME doc_outputs
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/app/check_doc_outputs.py $<TARGET_FILE:manta> ${PROJECT_SOURCE_DIR})
