@@ -15,5 +15,5 @@ start=$(date +%s%N)
 warm=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN { printf "%.2f", (b - a) / 1e9 }')
 echo "manta run SUBOFF AFF-8, $panels panels target: $(grep -o '[0-9]* panels' "$out/run.log" | head -1)"
 echo "  fresh database: ${cold} s wall"
-echo "  all 54 runs served from the database: ${warm} s wall"
+echo "  every run served from the database: ${warm} s wall"
 rm -rf "$out"

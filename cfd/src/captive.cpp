@@ -18,8 +18,6 @@
 
 namespace manta::cfd {
 
-namespace {}
-
 Eigen::Vector3d CaptiveCondition::velocity() const {
   // Oblique tow: v' = −β, w' = α (seed method.md conventions).
   return speed * Eigen::Vector3d(std::cos(incidence) * std::cos(drift), -std::sin(drift),

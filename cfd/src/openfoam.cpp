@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <numbers>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -29,8 +30,6 @@ namespace fs = std::filesystem;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Writes text to a file atomically (a crash never leaves half a dictionary behind).
 void writeText(const fs::path& file, const std::string& text) {
@@ -272,7 +271,7 @@ std::string srfProperties(const Eigen::Vector3d& Omega) {
          fmt::format(
              "SRFModel        rpm;\norigin          (0 0 0);\naxis            {};\nrpmCoeffs\n{{\n"
              "    rpm             {:.12g};\n}}\n",
-             vec(axis), w * 60 / (2 * kPi));
+             vec(axis), w * 60 / (2 * std::numbers::pi));
 }
 
 std::string armSource(const Eigen::Vector3d& Omega, const Eigen::Vector3d& VB, bool withSource) {
