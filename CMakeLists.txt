@@ -56,6 +56,7 @@ add_subdirectory(cfd)
 add_subdirectory(coefficients)
 add_subdirectory(eom)
 add_subdirectory(maneuvers)
+add_subdirectory(pipeline)
 add_subdirectory(app)
 
 if(MANTA_BUILD_TESTS)

@@ -1,4 +1,4 @@
-add_executable(manta main.cpp case_file.cpp)
-target_link_libraries(manta PRIVATE manta_maneuvers manta_cfd CLI11::CLI11 PkgConfig::TOMLPP fmt::fmt nlohmann_json::nlohmann_json)
-# The report renderer (report/render.py, matplotlib), run from the source tree.
-target_compile_definitions(manta PRIVATE MANTA_REPORT_RENDERER="${PROJECT_SOURCE_DIR}/report/render.py")
+# The command line: one file per command group on manta_pipeline.
+add_executable(manta main.cpp console.cpp maneuver_commands.cpp coefficient_commands.cpp geometry_command.cpp
+  captive_command.cpp pipeline_commands.cpp)
+target_link_libraries(manta PRIVATE manta_pipeline CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -70,7 +70,7 @@ void captiveRunAff8(benchmark::State& state) {
   o.mesh = manta::cfd::MeshOptions::forPanelCount(v, int(state.range(0)));
   o.wake = state.range(1) ? manta::cfd::WakeModel::OnsetFlow : manta::cfd::WakeModel::BodyAxis;
   auto solver = manta::cfd::makePanelCaptiveSolver(v, o, {998.13, 1.0e-6, 4.261, 2.013});
-  manta::cfd::CaptiveCondition c{"drift", 3.0};
+  manta::cfd::CaptiveCondition c{manta::cfd::CaptiveTest::Drift, 3.0};
   c.drift = 0.1;
   solver->run(c);  // factorise outside the timing
   for (auto _ : state) benchmark::DoNotOptimize(solver->run(c).loads.data());

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
         o.tailInHullWake = o.viscousSectionLift = false;
     const auto t0 = std::chrono::steady_clock::now();
     auto s = makePanelCaptiveSolver(v, o, ref);
-    CaptiveCondition tow{"straight", 3.0}, drift{"drift", 3.0}, incidence{"incidence", 3.0};
+    CaptiveCondition tow{CaptiveTest::Straight, 3.0}, drift{CaptiveTest::Drift, 3.0},
+        incidence{CaptiveTest::Incidence, 3.0};
     drift.drift = incidence.incidence = 10 * manta::kRadPerDeg;
     const auto a = s->run(tow), b = s->run(drift), c = s->run(incidence);
     std::printf("%s %6d panels (%.0f s): X' %.3e | drift Y' %.6f N' %.6f | incidence Z' %.6f M' %.6f\n", argv[1],

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   const CaptiveReference ref{998.13, 1.0e-6, 4.261, 2.013};
   const bool onset = argc > 1 && std::string(argv[1]) == "onset";
   const auto matrix = seedMatrix();
-  std::vector<std::vector<CaptiveResult>> all;
+  std::vector<std::vector<CaptiveRun>> all;
   std::vector<int> panels;
   std::vector<double> seconds;
   for (int n : {1500, 3000, 6000}) {
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     o.mesh = MeshOptions::forPanelCount(v, n);
     o.wake = onset ? WakeModel::OnsetFlow : WakeModel::BodyAxis;
     auto solver = makePanelCaptiveSolver(v, o, ref);
-    std::vector<CaptiveResult> rs;
+    std::vector<CaptiveRun> rs;
     for (const auto& c : matrix) rs.push_back(solver->run(c));
     panels.push_back(rs.front().panels);
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -41,28 +41,30 @@ int main(int argc, char** argv) {
   std::printf("SUBOFF AFF-8, %s wakes, %d -> %d -> %d panels: value at the finest mesh, change per doubling\n",
               onset ? "onset-flow" : "body-axis", panels[0], panels[1], panels[2]);
   auto angle = [](const CaptiveCondition& c) {
-    return c.test == "drift"          ? c.drift
-           : c.test == "incidence"    ? c.incidence
-           : c.test == "rudder"       ? c.rudder
-           : c.test == "stern_planes" ? c.sternPlanes
-                                      : 0.0;
+    return c.test == CaptiveTest::Drift         ? c.drift
+           : c.test == CaptiveTest::Incidence   ? c.incidence
+           : c.test == CaptiveTest::Rudder      ? c.rudder
+           : c.test == CaptiveTest::SternPlanes ? c.sternPlanes
+                                                : 0.0;
   };
-  const std::map<std::string, std::vector<int>> principal = {
-      {"drift", {1, 5}},   {"incidence", {2, 4}}, {"rudder", {1, 5}}, {"stern_planes", {2, 4}},
-      {"arm_yaw", {1, 5}}, {"arm_pitch", {2, 4}}, {"straight", {0}}};
+  const std::map<CaptiveTest, std::vector<int>> principal = {
+      {CaptiveTest::Drift, {1, 5}},       {CaptiveTest::Incidence, {2, 4}}, {CaptiveTest::Rudder, {1, 5}},
+      {CaptiveTest::SternPlanes, {2, 4}}, {CaptiveTest::ArmYaw, {1, 5}},    {CaptiveTest::ArmPitch, {2, 4}},
+      {CaptiveTest::Straight, {0}}};
   const char* name[6] = {"X'", "Y'", "Z'", "K'", "M'", "N'"};
   double worst[2] = {0, 0};
   for (std::size_t k = 0; k < matrix.size(); ++k) {
     const auto& c = matrix[k];
     const double x = angle(c);
-    const bool isSigned = c.test == "drift" || c.test == "incidence" || c.test == "rudder" || c.test == "stern_planes";
+    const bool isSigned = c.test == CaptiveTest::Drift || c.test == CaptiveTest::Incidence ||
+                          c.test == CaptiveTest::Rudder || c.test == CaptiveTest::SternPlanes;
     if (isSigned && x <= 0) continue;
     std::size_t mirror = k;
     if (isSigned)
       for (std::size_t j = 0; j < matrix.size(); ++j)
         if (matrix[j].test == c.test && std::abs(angle(matrix[j]) + x) < 1e-12) mirror = j;
-    std::printf("%-12s %6.1f deg  R %4.0f m  U %5.2f m/s |", c.test.c_str(), x * manta::kDegPerRad, c.armRadius,
-                c.speed);
+    std::printf("%-12s %6.1f deg  R %4.0f m  U %5.2f m/s |", std::string(toString(c.test)).c_str(),
+                x * manta::kDegPerRad, c.armRadius, c.speed);
     for (int i : principal.at(c.test)) {
       double f[3];
       for (int g = 0; g < 3; ++g)
@@ -72,7 +74,7 @@ int main(int argc, char** argv) {
       worst[1] = std::max(worst[1], std::abs(d2));
       std::printf(" %s %10.6f %+6.2f %% %+6.2f %% |", name[i], f[2], 100 * d1, 100 * d2);
     }
-    if (c.test == "drift") {
+    if (c.test == CaptiveTest::Drift) {
       double f[3];
       for (int g = 0; g < 3; ++g) f[g] = 0.5 * (all[g][k].prime[2] + all[g][mirror].prime[2]);
       std::printf(" Z' even %10.6f %+6.1f %% %+6.1f %%", f[2], 100 * (f[1] - f[0]) / std::abs(f[1]),
@@ -82,15 +84,15 @@ int main(int argc, char** argv) {
   }
   // Panel count against time and a few loads (10° drift Y', N'; 10° incidence Z', M'; 10°
   // rudder Y'; yaw arm at R = 10 m N').
-  auto find = [&](const std::string& test, double x, double R) {
+  auto find = [&](CaptiveTest test, double x, double R) {
     for (std::size_t k = 0; k < matrix.size(); ++k)
       if (matrix[k].test == test && std::abs(angle(matrix[k]) - x) < 1e-9 && std::abs(matrix[k].armRadius - R) < 1e-9)
         return k;
     return std::size_t(0);
   };
   const double d10 = 10 * manta::kRadPerDeg;
-  const std::size_t kd = find("drift", d10, 0), ki = find("incidence", d10, 0), kr = find("rudder", d10, 0),
-                    ka = find("arm_yaw", 0, 10);
+  const std::size_t kd = find(CaptiveTest::Drift, d10, 0), ki = find(CaptiveTest::Incidence, d10, 0),
+                    kr = find(CaptiveTest::Rudder, d10, 0), ka = find(CaptiveTest::ArmYaw, 0, 10);
   std::printf("\n panels  matrix [s]   Y'(b=10)   N'(b=10)   Z'(a=10)   M'(a=10)  Y'(dr=10)   N'(R=10)\n");
   for (int g = 0; g < 3; ++g)
     std::printf("%7d %10.2f %10.6f %10.6f %10.6f %10.6f %10.6f %10.6f\n", panels[g], seconds[g], all[g][kd].prime[1],

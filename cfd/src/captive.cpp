@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
-#include <iostream>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -17,20 +17,6 @@
 #include "manta/common/units.hpp"
 
 namespace manta::cfd {
-
-Eigen::Vector3d CaptiveCondition::velocity() const {
-  // Oblique tow: v' = −β, w' = α (seed method.md conventions).
-  return speed * Eigen::Vector3d(std::cos(incidence) * std::cos(drift), -std::sin(drift),
-                                 std::sin(incidence) * std::cos(drift));
-}
-
-Eigen::Vector3d CaptiveCondition::rotation() const {
-  // R < 0: the pivot on the other side (the rotation of the other sense).
-  if (armRadius == 0) return Eigen::Vector3d::Zero();
-  if (test == "roll") return {speed / armRadius, 0, 0};  // steady roll p = U/R (p′ = L/R)
-  if (test == "arm_pitch") return {0, speed / armRadius, 0};
-  return {0, 0, speed / armRadius};  // arm_yaw: r = U/R, pivot to starboard for r > 0
-}
 
 namespace {
 
@@ -55,13 +41,13 @@ class PanelCaptiveSolver final : public CaptiveSolver {
   }
   std::string name() const override { return "panel"; }
 
-  CaptiveResult run(const CaptiveCondition& c) override {
+  CaptiveRun run(const CaptiveCondition& c) override {
     const auto t0 = std::chrono::steady_clock::now();
     if (!(c.speed > 0)) throw std::invalid_argument("captive condition: speed must be positive");
     const bool linearised = options_.deflection == DeflectionModel::Linearised;
     auto& entry = linearised ? solverFor(0, 0, 0) : solverFor(c.rudder, c.sternPlanes, c.bowPlanes);
     const Eigen::Vector3d V = c.velocity(), Omega = c.rotation(), origin(-ref_.originAftOfNose, 0, 0);
-    CaptiveResult r;
+    CaptiveRun r;
     r.condition = c;
     r.solver = name();
     std::vector<Eigen::Vector3d> normals;
@@ -259,28 +245,28 @@ Eigen::Matrix<double, 6, 6> addedMassPrime(const Eigen::Matrix<double, 6, 6>& M,
 
 std::vector<CaptiveCondition> seedMatrix() {
   std::vector<CaptiveCondition> m;
-  for (int i = 0; i < 6; ++i) m.push_back({"straight", 3.046 + i * (9.255 - 3.046) / 5});
+  for (int i = 0; i < 6; ++i) m.push_back({CaptiveTest::Straight, 3.046 + i * (9.255 - 3.046) / 5});
   for (int d = -14; d <= 14; d += 2) {
-    CaptiveCondition c{"drift", 3.0};
+    CaptiveCondition c{CaptiveTest::Drift, 3.0};
     c.drift = d / kDegPerRad;
     m.push_back(c);
   }
   for (int a = -14; a <= 14; a += 2) {
-    CaptiveCondition c{"incidence", 3.0};
+    CaptiveCondition c{CaptiveTest::Incidence, 3.0};
     c.incidence = a / kDegPerRad;
     m.push_back(c);
   }
   for (int d = -10; d <= 10; d += 5) {
-    CaptiveCondition c{"rudder", 3.3436};
+    CaptiveCondition c{CaptiveTest::Rudder, 3.3436};
     c.rudder = d / kDegPerRad;
     m.push_back(c);
   }
   for (int d = -10; d <= 10; d += 5) {
-    CaptiveCondition c{"stern_planes", 3.3436};
+    CaptiveCondition c{CaptiveTest::SternPlanes, 3.3436};
     c.sternPlanes = d / kDegPerRad;
     m.push_back(c);
   }
-  for (const char* test : {"arm_yaw", "arm_pitch"})
+  for (const CaptiveTest test : {CaptiveTest::ArmYaw, CaptiveTest::ArmPitch})
     for (int R = 10; R <= 16; R += 2) {
       CaptiveCondition c{test, 3.0};
       c.armRadius = R;
@@ -294,7 +280,7 @@ std::vector<CaptiveCondition> embeddedMatrix(double length) {
   std::vector<CaptiveCondition> m = seedMatrix();
   // Slow rotation of both senses, r′ = q′ = ±0.01 and ±0.05 (R = ±100 L, ±20 L), so the fitted
   // linear rotary terms are slopes at r′ → 0 and the seed's R = 10–16 m give the nonlinear ones.
-  for (const char* test : {"arm_yaw", "arm_pitch"})
+  for (const CaptiveTest test : {CaptiveTest::ArmYaw, CaptiveTest::ArmPitch})
     for (double rate : {-0.05, -0.01, 0.01, 0.05}) {
       CaptiveCondition c{test, 3.0};
       c.armRadius = length / rate;
@@ -303,98 +289,75 @@ std::vector<CaptiveCondition> embeddedMatrix(double length) {
   return m;
 }
 
-namespace {
-coefficients::ForceRow conditionRow(const CaptiveCondition& c) {
-  return {c.test, c.speed, c.drift, c.incidence, c.armRadius, c.rudder, c.sternPlanes, c.bowPlanes};
-}
-}  // namespace
-
-coefficients::ForceTable toForceTable(const std::vector<CaptiveResult>& results, const std::string& source) {
-  coefficients::ForceTable t;
-  t.source = source;
-  for (const auto& r : results) {
-    coefficients::ForceRow row = conditionRow(r.condition);
-    for (int k = 0; k < 6; ++k) row.prime[k] = r.prime[k];
-    t.rows.push_back(row);
+void switchOffCorrections(PanelCaptiveOptions& options, const std::vector<std::string>& names) {
+  for (const auto& n : names) {
+    bool known = false;
+    for (const auto& c : kViscousCorrections)
+      if (c.name == n) options.*c.flag = false, known = true;
+    if (!known) {
+      std::string list;
+      for (const auto& c : kViscousCorrections) list += (list.empty() ? "" : ", ") + std::string(c.name);
+      throw std::invalid_argument("unknown viscous correction \"" + n + "\" (known: " + list + ")");
+    }
   }
-  return t;
 }
 
-std::string captiveCsvHeader() {
-  return "test,speed_m_s,drift_deg,incidence_deg,arm_radius_m,rudder_deg,stern_planes_deg,bow_planes_deg,"
-         "X_N,Y_N,Z_N,K_Nm,M_Nm,N_Nm,Xp,Yp,Zp,Kp,Mp,Np,panels,wall_time_s,solver\n";
+int CaptiveBatch::failed() const {
+  return int(std::count_if(failures.begin(), failures.end(), [](const auto& f) { return !f.pending; }));
 }
+int CaptiveBatch::pending() const { return int(failures.size()) - failed(); }
 
-std::string captiveCsvRow(const CaptiveResult& r) {
-  const auto& c = r.condition;
-  std::string s = fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", c.test, c.speed,
-                              c.drift * kDegPerRad, c.incidence * kDegPerRad, c.armRadius, c.rudder * kDegPerRad,
-                              c.sternPlanes * kDegPerRad, c.bowPlanes * kDegPerRad);
-  for (int i = 0; i < 6; ++i) s += fmt::format(",{:.9g}", r.loads[i]);
-  for (int i = 0; i < 6; ++i) s += fmt::format(",{:.9g}", r.prime[i]);
-  s += fmt::format(",{},{:.4f},{}\n", r.panels, r.wallTime, r.solver);
-  return s;
-}
-
-std::vector<CaptiveResult> runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
-                                     const CaptiveReference& /*reference*/, const std::filesystem::path& csv,
-                                     const CaptiveStore& store, int* served, std::vector<CaptiveRunFailure>* failures) {
+CaptiveBatch runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
+                       const std::filesystem::path& csv, const CaptiveStore& store, const MessageHandler& messages) {
+  const auto t0 = std::chrono::steady_clock::now();
+  solver.setMessageHandler(messages);
   std::ofstream out;
   if (!csv.empty() && !store.database) {
     const bool fresh = !std::filesystem::exists(csv) || std::filesystem::file_size(csv) == 0;
     if (!csv.parent_path().empty()) std::filesystem::create_directories(csv.parent_path());
     out.open(csv, std::ios::app);
     if (!out) throw std::runtime_error(csv.string() + ": cannot open for writing");
-    if (fresh) out << captiveCsvHeader() << std::flush;
+    if (fresh) out << coefficients::captiveCsvHeader() << std::flush;
   }
-  if (served) *served = 0;
-  std::vector<CaptiveResult> results;
-  for (std::size_t i = 0; i < matrix.size(); ++i) {
+  CaptiveBatch batch;
+  const int total = int(matrix.size());
+  for (int i = 0; i < total; ++i) {
     const auto& c = matrix[i];
-    std::optional<coefficients::StoredRun> stored;
-    if (store.database) stored = store.database->findRun(store.campaign, conditionRow(c));
+    std::optional<CaptiveRun> stored;
+    if (store.database) stored = store.database->findRun(store.campaign, c);
     if (stored) {
-      CaptiveResult r;
-      r.condition = c;
-      for (int k = 0; k < 6; ++k) r.loads[k] = stored->loads[k], r.prime[k] = stored->row.prime[k];
-      r.panels = stored->panels;
-      r.wallTime = stored->wallTime;
-      r.solver = solver.name();
-      r.notes = stored->notes;
-      results.push_back(r);
-      if (served) ++*served;
+      stored->condition = c;
+      stored->solver = solver.name();
+      batch.runs.push_back(*stored);
+      ++batch.served;
     } else {
       try {
-        results.push_back(solver.run(c));
+        batch.runs.push_back(solver.run(c));
       } catch (const CaptiveRunFailure& f) {
-        if (!f.pending && store.database) store.database->recordFailure(store.campaign, conditionRow(c), f.what());
+        if (!f.pending && store.database) store.database->recordFailure(store.campaign, c, f.what());
         if (!f.pending)
-          std::cerr << fmt::format("\n  captive test {}/{} ({}) failed: {}\n", i + 1, matrix.size(), c.test, f.what());
-        if (failures) failures->push_back(f);
+          notify(messages, MessageLevel::Warning,
+                 fmt::format("  captive test {}/{} ({}) failed: {}", i + 1, total, toString(c.test), f.what()));
+        batch.failures.push_back(f);
         continue;
       }
-      if (store.database) {
-        coefficients::StoredRun s;
-        s.row = conditionRow(c);
-        for (int k = 0; k < 6; ++k) s.loads[k] = results.back().loads[k], s.row.prime[k] = results.back().prime[k];
-        s.panels = results.back().panels;
-        s.wallTime = results.back().wallTime;
-        s.notes = results.back().notes;
-        store.database->insertRun(store.campaign, s);  // committed before the next run starts
-      }
+      ++batch.computed;
+      if (store.database) store.database->insertRun(store.campaign, batch.runs.back());  // committed before the next
     }
-    if (out) out << captiveCsvRow(results.back()) << std::flush;  // written as it goes
-    std::cerr << fmt::format("\r  captive test {}/{} ({}) {:.2f} s{}", i + 1, matrix.size(), c.test,
-                             results.back().wallTime, stored ? " (from the database)" : "")
-              << std::flush;
+    if (out) out << coefficients::captiveCsvRow(batch.runs.back()) << std::flush;  // written as it goes
+    notify(messages, MessageLevel::Progress,
+           fmt::format("  captive test {}/{} ({}) {:.2f} s{}", i + 1, total, toString(c.test),
+                       batch.runs.back().wallTime, stored ? " (from the database)" : ""),
+           i + 1, total);
   }
-  if (!matrix.empty()) std::cerr << "\n";
+  solver.setMessageHandler({});
   if (store.database && !csv.empty()) {
-    std::string text = captiveCsvHeader();
-    for (const auto& r : results) text += captiveCsvRow(r);
+    std::string text = coefficients::captiveCsvHeader();
+    for (const auto& r : batch.runs) text += coefficients::captiveCsvRow(r);
     coefficients::writeFileAtomic(csv, text);
   }
-  return results;
+  batch.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return batch;
 }
 
 }  // namespace manta::cfd

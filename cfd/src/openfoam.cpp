@@ -10,13 +10,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <numbers>
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -414,15 +413,17 @@ void OpenFoamOptions::validate() const {
 }
 
 std::string foamCaseName(const CaptiveCondition& c) {
-  if (c.test == "straight") return fmt::format("straight_u{:05.2f}", c.speed);
-  if (c.test == "drift") return fmt::format("drift_{}_u{:05.2f}", signedTag(c.drift * kDegPerRad), c.speed);
-  if (c.test == "incidence") return fmt::format("incidence_{}_u{:05.2f}", signedTag(c.incidence * kDegPerRad), c.speed);
-  if (c.test == "arm_yaw" || c.test == "arm_pitch")
-    return fmt::format("{}_R{:05.2f}_u{:05.2f}", c.test, c.armRadius, c.speed);
-  if (c.test == "rudder") return fmt::format("rudder_{}_u{:05.2f}", signedTag(c.rudder * kDegPerRad), c.speed);
-  if (c.test == "stern_planes")
+  if (c.test == CaptiveTest::Straight) return fmt::format("straight_u{:05.2f}", c.speed);
+  if (c.test == CaptiveTest::Drift) return fmt::format("drift_{}_u{:05.2f}", signedTag(c.drift * kDegPerRad), c.speed);
+  if (c.test == CaptiveTest::Incidence)
+    return fmt::format("incidence_{}_u{:05.2f}", signedTag(c.incidence * kDegPerRad), c.speed);
+  if (c.test == CaptiveTest::ArmYaw || c.test == CaptiveTest::ArmPitch)
+    return fmt::format("{}_R{:05.2f}_u{:05.2f}", toString(c.test), c.armRadius, c.speed);
+  if (c.test == CaptiveTest::Rudder)
+    return fmt::format("rudder_{}_u{:05.2f}", signedTag(c.rudder * kDegPerRad), c.speed);
+  if (c.test == CaptiveTest::SternPlanes)
     return fmt::format("stern_planes_{}_u{:05.2f}", signedTag(c.sternPlanes * kDegPerRad), c.speed);
-  return fmt::format("{}_b{}_a{}_R{:05.2f}_r{}_s{}_u{:05.2f}", c.test, signedTag(c.drift * kDegPerRad),
+  return fmt::format("{}_b{}_a{}_R{:05.2f}_r{}_s{}_u{:05.2f}", toString(c.test), signedTag(c.drift * kDegPerRad),
                      signedTag(c.incidence * kDegPerRad), c.armRadius, signedTag(c.rudder * kDegPerRad),
                      signedTag(c.sternPlanes * kDegPerRad), c.speed);
 }
@@ -688,7 +689,7 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
 
   std::string name() const override { return "openfoam"; }
 
-  CaptiveResult run(const CaptiveCondition& c) override {
+  CaptiveRun run(const CaptiveCondition& c) override {
     const auto t0 = std::chrono::steady_clock::now();
     const fs::path meshDir = options_.workDir / foamMeshName(c), caseDir = options_.workDir / foamCaseName(c);
     const bool collect = options_.mode == OpenFoamOptions::Mode::Collect;
@@ -701,14 +702,14 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
     if (!fs::exists(caseDir / ".manta_done")) {
       if (collect) fail(caseDir, "not finished (no .manta_done): run its Allrun first", true);
       if (!fs::exists(meshDir / ".manta_done")) {
-        std::cerr << fmt::format("\n  meshing {} (blockMesh, snappyHexMesh, checkMesh) …\n", meshDir.string())
-                  << std::flush;
+        notify(messages_, MessageLevel::Info,
+               fmt::format("  meshing {} (blockMesh, snappyHexMesh, checkMesh) …\n", meshDir.string()));
         if (runAllrun(meshDir, options_.processes) != 0) fail(meshDir, "meshing failed\n" + logTail(meshDir));
       }
       checkMeshLog(meshDir);
-      std::cerr << fmt::format("\n  running {} ({} iterations, {} rank{}) …\n", caseDir.string(), options_.iterations,
-                               options_.processes, options_.processes > 1 ? "s" : "")
-                << std::flush;
+      notify(messages_, MessageLevel::Info,
+             fmt::format("  running {} ({} iterations, {} rank{}) …\n", caseDir.string(), options_.iterations,
+                         options_.processes, options_.processes > 1 ? "s" : ""));
       if (runAllrun(caseDir, options_.processes) != 0) fail(caseDir, "solver failed\n" + logTail(caseDir));
     }
     return collectCase(caseDir, meshDir, c,
@@ -915,11 +916,11 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
     writeInitialFields(dir, f);
     // The condition, for a person reading the folder and for --collect.
     writeText(
-        dir / "manta_condition.txt", captiveCsvHeader() + [&] {
-          CaptiveResult r;
+        dir / "manta_condition.txt", coefficients::captiveCsvHeader() + [&] {
+          CaptiveRun r;
           r.condition = c;
           r.solver = "openfoam";
-          return captiveCsvRow(r);
+          return coefficients::captiveCsvRow(r);
         }());
     const std::string mesh = fs::relative(meshDir, dir).string();
     // The runs start from the uniform onset flow (0/): potentialFoam's initial field (singular at
@@ -954,8 +955,8 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
                   "touch .manta_done\n");
   }
 
-  CaptiveResult collectCase(const fs::path& caseDir, const fs::path& meshDir, const CaptiveCondition& c,
-                            double wall) const {
+  CaptiveRun collectCase(const fs::path& caseDir, const fs::path& meshDir, const CaptiveCondition& c,
+                         double wall) const {
     FoamForceHistory h;
     try {
       h = readFoamForces(caseDir);
@@ -965,7 +966,7 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
     const double q = 0.5 * ref_.rho * c.speed * c.speed, L = ref_.length;
     const auto conv = judgeFoamConvergence(h, options_.window, options_.forceBand, q * L * L, q * L * L * L);
     if (!conv.finite) fail(caseDir, "diverged: non-finite forces\n" + logTail(caseDir));
-    CaptiveResult r;
+    CaptiveRun r;
     r.condition = c;
     r.loads = conv.mean;
     for (int k = 0; k < 6; ++k) r.prime[k] = conv.mean[k] / (q * (k < 3 ? L * L : L * L * L));
@@ -986,7 +987,8 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
       r.notes += fmt::format("; warning: arm radius {} m < box half-width {:.3g} m (pivot inside the domain)",
                              c.armRadius, 14 * frame_.diameter);
     if (!conv.converged)
-      std::cerr << fmt::format("  warning: {}: forces not converged ({})\n", caseDir.string(), r.notes);
+      notify(messages_, MessageLevel::Warning,
+             fmt::format("  warning: {}: forces not converged ({})", caseDir.string(), r.notes));
     return r;
   }
 

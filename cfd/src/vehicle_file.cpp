@@ -177,27 +177,19 @@ std::vector<CaptiveCondition> readCaptiveMatrix(const std::filesystem::path& pat
   top.allowOnly({"run"});
   const toml::array* runs = doc.contains("run") ? doc["run"].as_array() : nullptr;
   if (!runs || runs->empty()) top.fail("run", "expected one or more [[run]] tables");
-  // The quantity each test sweeps.
-  const std::pair<const char*, const char*> swept[] = {{"straight", ""},
-                                                       {"drift", "drift_deg"},
-                                                       {"incidence", "incidence_deg"},
-                                                       {"arm_yaw", "arm_radius_m"},
-                                                       {"arm_pitch", "arm_radius_m"},
-                                                       {"rudder", "rudder_deg"},
-                                                       {"stern_planes", "stern_planes_deg"}};
   std::vector<CaptiveCondition> out;
   for (std::size_t i = 0; i < runs->size(); ++i) {
     const toml::table* t = (*runs)[i].as_table();
     if (!t) top.fail("run[" + std::to_string(i) + "]", "expected a table");
     Table r(t, file, "run[" + std::to_string(i) + "]");
-    const std::string test = r.string("test", "");
-    const char* key = nullptr;
-    for (const auto& [name, k] : swept)
-      if (test == name) key = k;
-    if (!key)
-      r.fail("test", "\"" + test +
+    const std::string name = r.string("test", "");
+    // The steady roll is the pipeline's own K'p run, not a matrix test.
+    const auto test = coefficients::captiveTestFromString(name);
+    if (!test || *test == CaptiveTest::Roll)
+      r.fail("test", "\"" + name +
                          "\" is not one of straight, drift, incidence, arm_yaw, arm_pitch, rudder, "
                          "stern_planes");
+    const std::string key(coefficients::sweptKey(*test));
     // Besides its own swept quantity a run may hold any of the others fixed or swept too (a
     // rudder sweep in drift, planes in incidence, as tank matrices do): every combination of the
     // listed values is one run. The rotating arm's radius belongs to the arm tests only.
@@ -205,21 +197,21 @@ std::vector<CaptiveCondition> readCaptiveMatrix(const std::filesystem::path& pat
                                                  "bow_planes_deg"};
     std::vector<std::string> allowed = {"test", "speed"};
     for (const auto& k : combinable) allowed.push_back(k);
-    if (std::string(key) == "arm_radius_m") allowed.push_back(key);
+    if (key == "arm_radius_m") allowed.push_back(key);
     r.allowOnly(allowed);
     auto values = [&](const std::string& k) {
       if (!r.has(k.c_str())) r.fail(k, "missing (required)");
       return (*t)[k].is_array() ? r.numbers(k.c_str()) : std::vector<double>{r.number(k.c_str())};
     };
-    if (*key && !r.has(key)) r.fail(key, "missing (required)");
+    if (!key.empty() && !r.has(key.c_str())) r.fail(key, "missing (required)");
     // The runs: speeds × the swept key × every other key given.
     std::vector<CaptiveCondition> runs;
     for (double U : values("speed")) {
       if (!(U > 0) || !std::isfinite(U)) r.fail("speed", "must be positive and finite [m/s]");
-      runs.push_back(CaptiveCondition{test, U});
+      runs.push_back(CaptiveCondition{*test, U});
     }
     std::vector<std::string> keys;
-    if (*key) keys.push_back(key);
+    if (!key.empty()) keys.push_back(key);
     for (const auto& k : combinable)
       if (k != key && r.has(k.c_str())) keys.push_back(k);
     for (const auto& k : keys) {

@@ -65,8 +65,8 @@ struct Database::Impl {
     if (rc != SQLITE_DONE && rc != SQLITE_ROW) throw InputError(file, "(database)", sqlite3_errmsg(db));
   }
   // Binds the condition columns of a run starting at parameter `first`.
-  static void bindCondition(sqlite3_stmt* s, int first, const ForceRow& r) {
-    sqlite3_bind_text(s, first, r.test.c_str(), -1, SQLITE_TRANSIENT);
+  static void bindCondition(sqlite3_stmt* s, int first, const CaptiveCondition& r) {
+    sqlite3_bind_text(s, first, std::string(toString(r.test)).c_str(), -1, SQLITE_TRANSIENT);
     const double v[7] = {r.speed, r.drift, r.incidence, r.armRadius, r.rudder, r.sternPlanes, r.bowPlanes};
     for (int k = 0; k < 7; ++k) sqlite3_bind_double(s, first + 1 + k, v[k]);
   }
@@ -149,14 +149,17 @@ namespace {
 constexpr const char* kRunColumns =
     "test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes, X, Y, Z, K, M, N, "
     "Xp, Yp, Zp, Kp, Mp, Np, panels, wall_time, notes";
-StoredRun readRun(sqlite3_stmt* s) {
-  StoredRun r;
-  r.row.test = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
-  double* c[7] = {&r.row.speed,  &r.row.drift,       &r.row.incidence, &r.row.armRadius,
-                  &r.row.rudder, &r.row.sternPlanes, &r.row.bowPlanes};
+CaptiveRun readRun(sqlite3_stmt* s, const std::string& file) {
+  CaptiveRun r;
+  const std::string name = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  const auto test = captiveTestFromString(name);
+  if (!test) throw InputError(file, "runs.test", "unknown test \"" + name + "\" (known: " + captiveTestNames() + ")");
+  auto& k = r.condition;
+  k.test = *test;
+  double* c[7] = {&k.speed, &k.drift, &k.incidence, &k.armRadius, &k.rudder, &k.sternPlanes, &k.bowPlanes};
   for (int k = 0; k < 7; ++k) *c[k] = sqlite3_column_double(s, 1 + k);
   for (int k = 0; k < 6; ++k) r.loads[k] = sqlite3_column_double(s, 8 + k);
-  for (int k = 0; k < 6; ++k) r.row.prime[k] = sqlite3_column_double(s, 14 + k);
+  for (int k = 0; k < 6; ++k) r.prime[k] = sqlite3_column_double(s, 14 + k);
   r.panels = sqlite3_column_int(s, 20);
   r.wallTime = sqlite3_column_double(s, 21);
   const auto* n = sqlite3_column_text(s, 22);
@@ -165,7 +168,7 @@ StoredRun readRun(sqlite3_stmt* s) {
 }
 }  // namespace
 
-std::optional<StoredRun> Database::findRun(std::int64_t campaign, const ForceRow& c) const {
+std::optional<CaptiveRun> Database::findRun(std::int64_t campaign, const CaptiveCondition& c) const {
   const std::string sql = std::string("SELECT ") + kRunColumns +
                           " FROM runs WHERE campaign = ? AND test = ? AND speed = ? AND drift = ? AND incidence = ? "
                           "AND arm_radius = ? AND rudder = ? AND stern_planes = ? AND bow_planes = ?";
@@ -173,24 +176,24 @@ std::optional<StoredRun> Database::findRun(std::int64_t campaign, const ForceRow
   sqlite3_bind_int64(q.s, 1, campaign);
   Impl::bindCondition(q.s, 2, c);
   if (sqlite3_step(q.s) != SQLITE_ROW) return std::nullopt;
-  return readRun(q.s);
+  return readRun(q.s, impl_->file);
 }
 
-void Database::insertRun(std::int64_t campaign, const StoredRun& r) {
+void Database::insertRun(std::int64_t campaign, const CaptiveRun& r) {
   const std::string sql = std::string("INSERT OR IGNORE INTO runs (campaign, ") + kRunColumns +
                           ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
   Statement ins(impl_->db, sql.c_str(), impl_->file);
   sqlite3_bind_int64(ins.s, 1, campaign);
-  Impl::bindCondition(ins.s, 2, r.row);
+  Impl::bindCondition(ins.s, 2, r.condition);
   for (int k = 0; k < 6; ++k) sqlite3_bind_double(ins.s, 10 + k, r.loads[k]);
-  for (int k = 0; k < 6; ++k) sqlite3_bind_double(ins.s, 16 + k, r.row.prime[k]);
+  for (int k = 0; k < 6; ++k) sqlite3_bind_double(ins.s, 16 + k, r.prime[k]);
   sqlite3_bind_int(ins.s, 22, r.panels);
   sqlite3_bind_double(ins.s, 23, r.wallTime);
   sqlite3_bind_text(ins.s, 24, r.notes.c_str(), -1, SQLITE_TRANSIENT);
   impl_->step(ins);  // one statement = one (autocommit) transaction
 }
 
-void Database::recordFailure(std::int64_t campaign, const ForceRow& c, const std::string& message) {
+void Database::recordFailure(std::int64_t campaign, const CaptiveCondition& c, const std::string& message) {
   Statement ins(impl_->db,
                 "INSERT INTO failures (campaign, test, speed, drift, incidence, arm_radius, rudder, stern_planes, "
                 "bow_planes, message) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
@@ -209,12 +212,12 @@ std::vector<std::string> Database::failures(std::int64_t campaign) const {
   return out;
 }
 
-std::vector<StoredRun> Database::runs(std::int64_t campaign) const {
+std::vector<CaptiveRun> Database::runs(std::int64_t campaign) const {
   const std::string sql = std::string("SELECT ") + kRunColumns + " FROM runs WHERE campaign = ? ORDER BY id";
   Statement q(impl_->db, sql.c_str(), impl_->file);
   sqlite3_bind_int64(q.s, 1, campaign);
-  std::vector<StoredRun> out;
-  while (sqlite3_step(q.s) == SQLITE_ROW) out.push_back(readRun(q.s));
+  std::vector<CaptiveRun> out;
+  while (sqlite3_step(q.s) == SQLITE_ROW) out.push_back(readRun(q.s, impl_->file));
   return out;
 }
 

@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 
 #include "manta/coefficients/coefficient_set.hpp"
@@ -12,107 +10,6 @@
 #include "manta/common/units.hpp"
 
 namespace manta::coefficients {
-
-namespace {
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream s(line);
-  while (std::getline(s, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-}  // namespace
-
-ForceTable readForceTable(const std::filesystem::path& csv) {
-  const std::string file = csv.string();
-  std::ifstream in(csv);
-  if (!in) throw InputError(file, "(file)", "cannot be opened");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(file, "(header)", "the file is empty");
-  const auto header = splitCsv(line);
-  std::map<std::string, int> col;
-  for (int i = 0; i < int(header.size()); ++i) col[header[i]] = i;
-  const char* needed[] = {"test",
-                          "speed_m_s",
-                          "drift_deg",
-                          "incidence_deg",
-                          "arm_radius_m",
-                          "rudder_deg",
-                          "stern_planes_deg",
-                          "bow_planes_deg",
-                          "Xp",
-                          "Yp",
-                          "Zp",
-                          "Kp",
-                          "Mp",
-                          "Np"};
-  for (const char* c : needed)
-    if (!col.count(c)) throw InputError(file, c, "column missing from the header");
-  ForceTable t;
-  t.source = file;
-  std::map<std::string, std::size_t> byCondition;  // condition key -> row index
-  std::vector<int> lineOf;                         // line of each row
-  int lineNo = 1;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    if (line.empty()) continue;
-    const auto cells = splitCsv(line);
-    const std::string where = "line " + std::to_string(lineNo);
-    if (cells.size() < header.size()) throw InputError(file, where, "has fewer cells than the header");
-    auto number = [&](const char* name) {
-      const std::string& s = cells[col[name]];
-      std::size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(s, &used);
-      } catch (const std::exception&) {
-        throw InputError(file, where + ", " + name, "\"" + s + "\" is not a number");
-      }
-      if (used != s.size()) throw InputError(file, where + ", " + name, "\"" + s + "\" is not a number");
-      if (!std::isfinite(v)) throw InputError(file, where + ", " + name, "is not finite");
-      return v;
-    };
-    ForceRow r;
-    r.test = cells[col["test"]];
-    static const char* tests[] = {"straight", "drift", "incidence", "arm_yaw", "arm_pitch", "rudder", "stern_planes"};
-    bool known = false;
-    for (const char* k : tests) known = known || r.test == k;
-    if (!known) throw InputError(file, where + ", test", "unknown test \"" + r.test + "\"");
-    r.speed = number("speed_m_s");
-    if (!(r.speed > 0)) throw InputError(file, where + ", speed_m_s", "must be positive");
-    r.drift = number("drift_deg") * kRadPerDeg;
-    r.incidence = number("incidence_deg") * kRadPerDeg;
-    r.armRadius = number("arm_radius_m");
-    r.rudder = number("rudder_deg") * kRadPerDeg;
-    r.sternPlanes = number("stern_planes_deg") * kRadPerDeg;
-    r.bowPlanes = number("bow_planes_deg") * kRadPerDeg;
-    const char* loads[] = {"Xp", "Yp", "Zp", "Kp", "Mp", "Np"};
-    for (int k = 0; k < 6; ++k) r.prime[k] = number(loads[k]);
-    std::string key = r.test;
-    for (const char* c : {"speed_m_s", "drift_deg", "incidence_deg", "arm_radius_m", "rudder_deg", "stern_planes_deg",
-                          "bow_planes_deg"})
-      key += "," + cells[col[c]];
-    const auto it = byCondition.find(key);
-    if (it != byCondition.end()) {
-      // The same condition again: a batch run twice into one file repeats identical rows, which
-      // count once; a repeat with other loads is an ambiguous table.
-      const ForceRow& first = t.rows[it->second];
-      for (int k = 0; k < 6; ++k)
-        if (std::abs(first.prime[k] - r.prime[k]) > 1e-12 * (std::abs(first.prime[k]) + std::abs(r.prime[k])) + 1e-300)
-          throw InputError(
-              file, where,
-              "duplicate condition (" + key + ") with loads different from line " + std::to_string(lineOf[it->second]));
-    } else {
-      lineOf.push_back(lineNo);
-      byCondition[key] = t.rows.size();
-      t.rows.push_back(r);
-    }
-  }
-  if (t.rows.empty()) throw InputError(file, "(rows)", "no data rows");
-  return t;
-}
 
 void ExtractionOptions::validate() const {
   if (!(length > 0)) throw std::invalid_argument("extraction: length (L of the prime system) must be positive");
@@ -123,17 +20,18 @@ void ExtractionOptions::validate() const {
 namespace {
 // A run of a test-by-test sweep moves only its test's own variable: a rudder run in drift (a
 // combined run of a tank matrix) belongs to the joint fit, not to the rudder or drift sweep.
-bool onlySwept(const ForceRow& r) {
-  const bool drift = r.drift != 0, incidence = r.incidence != 0, arm = r.armRadius != 0, rudder = r.rudder != 0,
-             planes = r.sternPlanes != 0, bow = r.bowPlanes != 0;
-  const int others = drift * (r.test != "drift") + incidence * (r.test != "incidence") +
-                     arm * (r.test != "arm_yaw" && r.test != "arm_pitch") + rudder * (r.test != "rudder") +
-                     planes * (r.test != "stern_planes") + bow;
+bool onlySwept(const CaptiveRun& r) {
+  const auto& c = r.condition;
+  const bool drift = c.drift != 0, incidence = c.incidence != 0, arm = c.armRadius != 0, rudder = c.rudder != 0,
+             planes = c.sternPlanes != 0, bow = c.bowPlanes != 0;
+  const int others = drift * (c.test != CaptiveTest::Drift) + incidence * (c.test != CaptiveTest::Incidence) +
+                     arm * (c.test != CaptiveTest::ArmYaw && c.test != CaptiveTest::ArmPitch) +
+                     rudder * (c.test != CaptiveTest::Rudder) + planes * (c.test != CaptiveTest::SternPlanes) + bow;
   return others == 0;
 }
 }  // namespace
 
-std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, const ExtractionOptions& o) {
+std::vector<FittedCoefficient> extractCoefficients(const CaptiveTable& table, const ExtractionOptions& o) {
   o.validate();
   std::vector<FittedCoefficient> out;
   // One sweep: the rows of `test`, their regressor x, and for each load index k the linear
@@ -145,15 +43,15 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
   // straight tow has no side force), as the seed prescribes; with both senses an offset is fitted
   // too (below). Static and control sweeps are symmetric.
   const bool cubic = o.nonlinear == ExtractionOptions::Nonlinear::Cubic;
-  auto sweep = [&](const std::string& test, const std::string& var, bool primed, auto regressor,
+  auto sweep = [&](CaptiveTest test, const std::string& var, bool primed, auto regressor,
                    const std::vector<std::pair<int, std::string>>& fits) {
     std::vector<double> x;
-    std::vector<const ForceRow*> rows;
-    for (const auto& r : table.rows)
-      if (r.test == test && onlySwept(r)) x.push_back(regressor(r)), rows.push_back(&r);
+    std::vector<const CaptiveRun*> rows;
+    for (const auto& r : table.runs)
+      if (r.condition.test == test && onlySwept(r)) x.push_back(regressor(r)), rows.push_back(&r);
     if (rows.empty()) return;
     if (int(rows.size()) < o.minimumPoints)
-      throw InputError(table.source, test,
+      throw InputError(table.source, std::string(toString(test)),
                        std::to_string(rows.size()) + " runs are too few for a two-term fit (at least " +
                            std::to_string(o.minimumPoints) + ")");
     std::vector<double> xx;
@@ -164,7 +62,7 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
     // offset is orthogonal to their odd regressors.)
     const bool bothSenses = std::any_of(x.begin(), x.end(), [](double v) { return v < 0; }) &&
                             std::any_of(x.begin(), x.end(), [](double v) { return v > 0; });
-    const bool intercept = test.rfind("arm_", 0) == 0 && bothSenses;
+    const bool intercept = (test == CaptiveTest::ArmYaw || test == CaptiveTest::ArmPitch) && bothSenses;
     const std::vector<double> ones(x.size(), 1.0);
     const std::string X = var + (primed ? "'" : "");
     for (const auto& [k, linear] : fits) {
@@ -179,26 +77,30 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
         f = intercept ? fitLinear({linear, quadratic, offset}, {x, xx, ones}, y, o.fit)
                       : fitLinear({linear, quadratic}, {x, xx}, y, o.fit);
       } catch (const std::invalid_argument& e) {
-        throw InputError(table.source, test + " / " + linear, e.what());
+        throw InputError(table.source, std::string(toString(test)) + " / " + linear, e.what());
       }
       out.push_back({linear, f[linear], f.errorOf(linear), f.rSquared, f.points, f.xMin, f.xMax, model});
       out.push_back({quadratic, f[quadratic], f.errorOf(quadratic), f.rSquared, f.points, f.xMin, f.xMax, model});
       if (intercept) out.push_back({offset, f[offset], f.errorOf(offset), f.rSquared, f.points, f.xMin, f.xMax, model});
     }
   };
-  const auto armRate = [&](const ForceRow& r) { return o.length / r.armRadius; };
+  const auto armRate = [&](const CaptiveRun& r) { return o.length / r.condition.armRadius; };
   // Roll moments (K′v, K′δr: the sail's and the rudders' side forces act off the axis) are fitted
   // where the sweeps give them, so a set takes no roll coefficient from elsewhere.
-  sweep("drift", "v", true, [](const ForceRow& r) { return -std::sin(r.drift); }, {{1, "Yv"}, {5, "Nv"}, {3, "Kv"}});
-  sweep("incidence", "w", true, [](const ForceRow& r) { return std::sin(r.incidence); }, {{2, "Zw"}, {4, "Mw"}});
-  sweep("arm_yaw", "r", true, armRate, {{1, "Yr"}, {5, "Nr"}});
-  sweep("arm_pitch", "q", true, armRate, {{2, "Zq"}, {4, "Mq"}});
-  sweep("rudder", "dr", false, [](const ForceRow& r) { return r.rudder; }, {{1, "Ydr"}, {5, "Ndr"}, {3, "Kdr"}});
-  sweep("stern_planes", "ds", false, [](const ForceRow& r) { return r.sternPlanes; }, {{2, "Zds"}, {4, "Mds"}});
+  sweep(CaptiveTest::Drift, "v", true, [](const CaptiveRun& r) { return -std::sin(r.condition.drift); },
+        {{1, "Yv"}, {5, "Nv"}, {3, "Kv"}});
+  sweep(CaptiveTest::Incidence, "w", true, [](const CaptiveRun& r) { return std::sin(r.condition.incidence); },
+        {{2, "Zw"}, {4, "Mw"}});
+  sweep(CaptiveTest::ArmYaw, "r", true, armRate, {{1, "Yr"}, {5, "Nr"}});
+  sweep(CaptiveTest::ArmPitch, "q", true, armRate, {{2, "Zq"}, {4, "Mq"}});
+  sweep(CaptiveTest::Rudder, "dr", false, [](const CaptiveRun& r) { return r.condition.rudder; },
+        {{1, "Ydr"}, {5, "Ndr"}, {3, "Kdr"}});
+  sweep(CaptiveTest::SternPlanes, "ds", false, [](const CaptiveRun& r) { return r.condition.sternPlanes; },
+        {{2, "Zds"}, {4, "Mds"}});
   // X′uu: the straight tows at their speeds; X′ = X′uu u′² with u′ = 1, fitted as a constant.
   std::vector<double> ones, xs;
-  for (const auto& r : table.rows)
-    if (r.test == "straight" && onlySwept(r)) ones.push_back(1.0), xs.push_back(r.prime[0]);
+  for (const auto& r : table.runs)
+    if (r.condition.test == CaptiveTest::Straight && onlySwept(r)) ones.push_back(1.0), xs.push_back(r.prime[0]);
   if (ones.size() >= 2) {
     const FitResult f = fitLinear({"Xuu"}, {ones}, xs, o.fit);
     out.push_back({"Xuu", f["Xuu"], f.errorOf("Xuu"), f.rSquared, f.points, 1.0, 1.0, "X' = Xuu u'^2 (straight tows)"});
@@ -206,7 +108,7 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
   return out;
 }
 
-std::vector<FittedCoefficient> jointFit(const ForceTable& table, char equation, const ExtractionOptions& o) {
+std::vector<FittedCoefficient> jointFit(const CaptiveTable& table, char equation, const ExtractionOptions& o) {
   o.validate();
   const bool lateral = equation == 'Y' || equation == 'N';
   if (!lateral && equation != 'Z' && equation != 'M')
@@ -218,15 +120,19 @@ std::vector<FittedCoefficient> jointFit(const ForceTable& table, char equation, 
               : std::vector<std::string>{E + "w", E + "q", E + "ds", E + "w|w|", E + "q|q|", E + "ds|ds|"};
   std::vector<std::vector<double>> cols(6);
   std::vector<double> y;
-  for (const auto& r : table.rows) {
-    const bool uses = r.test == "straight" ||
-                      (lateral ? (r.test == "drift" || r.test == "arm_yaw" || r.test == "rudder")
-                               : (r.test == "incidence" || r.test == "arm_pitch" || r.test == "stern_planes"));
+  for (const auto& r : table.runs) {
+    const bool uses =
+        r.condition.test == CaptiveTest::Straight ||
+        (lateral ? (r.condition.test == CaptiveTest::Drift || r.condition.test == CaptiveTest::ArmYaw ||
+                    r.condition.test == CaptiveTest::Rudder)
+                 : (r.condition.test == CaptiveTest::Incidence || r.condition.test == CaptiveTest::ArmPitch ||
+                    r.condition.test == CaptiveTest::SternPlanes));
     if (!uses) continue;
     // Motion variables of the run: the velocity angle, the rotation L/R and the deflection.
-    const bool arm = r.test == (lateral ? "arm_yaw" : "arm_pitch");
-    const double x[3] = {lateral ? -std::sin(r.drift) : std::sin(r.incidence),
-                         arm && r.armRadius != 0 ? o.length / r.armRadius : 0.0, lateral ? r.rudder : r.sternPlanes};
+    const bool arm = r.condition.test == (lateral ? CaptiveTest::ArmYaw : CaptiveTest::ArmPitch);
+    const double x[3] = {lateral ? -std::sin(r.condition.drift) : std::sin(r.condition.incidence),
+                         arm && r.condition.armRadius != 0 ? o.length / r.condition.armRadius : 0.0,
+                         lateral ? r.condition.rudder : r.condition.sternPlanes};
     for (int j = 0; j < 3; ++j) cols[j].push_back(x[j]), cols[j + 3].push_back(x[j] * std::abs(x[j]));
     y.push_back(r.prime[k]);
   }

@@ -44,10 +44,11 @@ TEST(Captive, SeedMatrixHasTheSeedTests) {
   const auto m = seedMatrix();
   EXPECT_EQ(m.size(), 6u + 15 + 15 + 5 + 5 + 8);
   int drift = 0, arm = 0;
-  for (const auto& c : m) drift += c.test == "drift", arm += c.test.rfind("arm_", 0) == 0;
+  for (const auto& c : m)
+    drift += c.test == CaptiveTest::Drift, arm += c.test == CaptiveTest::ArmYaw || c.test == CaptiveTest::ArmPitch;
   EXPECT_EQ(drift, 15);
   EXPECT_EQ(arm, 8);
-  CaptiveCondition c{"drift", 3.0};
+  CaptiveCondition c{CaptiveTest::Drift, 3.0};
   c.drift = 0.1;
   EXPECT_NEAR(c.velocity().y(), -3.0 * std::sin(0.1), 1e-15);  // v' = −β
 }
@@ -60,14 +61,14 @@ TEST(Captive, BareHullSymmetryArmLimitAndMunk) {
   potential.mesh = kMesh;
   potential.hullViscousLift = false;
   auto solver = makePanelCaptiveSolver(v, potential, kRef);
-  CaptiveCondition p{"drift", 3.0}, m{"drift", 3.0};
+  CaptiveCondition p{CaptiveTest::Drift, 3.0}, m{CaptiveTest::Drift, 3.0};
   p.drift = 4 * manta::kRadPerDeg;
   m.drift = -p.drift;
   const auto rp = solver->run(p), rm = solver->run(m);
   EXPECT_NEAR(rp.loads[0], rm.loads[0], 1e-9 * std::abs(rp.loads[0]));
   EXPECT_NEAR(rp.loads[1], -rm.loads[1], 1e-9 * std::abs(rp.loads[5]));
   EXPECT_NEAR(rp.loads[5], -rm.loads[5], 1e-9 * std::abs(rp.loads[5]));
-  CaptiveCondition straight{"straight", 3.0}, arm{"arm_yaw", 3.0};
+  CaptiveCondition straight{CaptiveTest::Straight, 3.0}, arm{CaptiveTest::ArmYaw, 3.0};
   arm.armRadius = 1e7;
   const auto rs = solver->run(straight), ra = solver->run(arm);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(ra.loads[i], rs.loads[i], 1e-5 * (1 + std::abs(rs.loads[0])));
@@ -90,14 +91,14 @@ TEST(Captive, FittedBareHullCoefficientsAreMunkAndCrossFlow) {
   auto solver = makePanelCaptiveSolver(v, potential, kRef);
   std::vector<CaptiveCondition> sweep;
   for (int d = -14; d <= 14; d += 2) {
-    CaptiveCondition c{"drift", 3.0};
+    CaptiveCondition c{CaptiveTest::Drift, 3.0};
     c.drift = d * manta::kRadPerDeg;
     sweep.push_back(c);
   }
-  const auto results = runMatrix(*solver, sweep, kRef, "");
+  const auto results = runMatrix(*solver, sweep, "").runs;
   manta::coefficients::ExtractionOptions o;
   o.length = kRef.length;
-  const auto fitted = manta::coefficients::extractCoefficients(toForceTable(results, "AFF-1 drift"), o);
+  const auto fitted = manta::coefficients::extractCoefficients(CaptiveTable{"AFF-1 drift", results}, o);
   const auto MA = *solver->addedMass();
   const double q3 = 0.5 * kRef.rho * std::pow(kRef.length, 3);
   double Nv = NAN, Yv = NAN, Yvv = NAN;
@@ -117,9 +118,9 @@ class FlakySolver final : public CaptiveSolver {
  public:
   explicit FlakySolver(int failAfter) : failAfter_(failAfter) {}
   std::string name() const override { return "flaky"; }
-  CaptiveResult run(const CaptiveCondition& c) override {
+  CaptiveRun run(const CaptiveCondition& c) override {
     if (++calls == failAfter_) throw std::runtime_error("node lost");
-    CaptiveResult r;
+    CaptiveRun r;
     r.condition = c;
     r.prime[1] = -0.03 * c.velocity().y() / c.speed;
     r.loads[1] = 100 * r.prime[1];
@@ -142,13 +143,14 @@ TEST(Captive, InterruptedBatchResumesFromTheDatabase) {
   const CaptiveStore store{&db, db.campaign("test", "hash", "flaky", "")};
   const auto matrix = seedMatrix();
   FlakySolver first(20);
-  EXPECT_THROW(runMatrix(first, matrix, kRef, "", store), std::runtime_error);
+  EXPECT_THROW(runMatrix(first, matrix, "", store), std::runtime_error);
   EXPECT_EQ(db.runs(store.campaign).size(), 19u);  // the 19 finished runs are kept
   FlakySolver second(1000);
-  int served = 0;
   const std::string csv = testing::TempDir() + "/resume_batch.csv";
-  const auto results = runMatrix(second, matrix, kRef, csv, store, &served);
-  EXPECT_EQ(served, 19);
+  const auto batch = runMatrix(second, matrix, csv, store);
+  const auto& results = batch.runs;
+  EXPECT_EQ(batch.served, 19);
+  EXPECT_EQ(batch.computed, int(matrix.size()) - 19);
   EXPECT_EQ(second.calls, int(matrix.size()) - 19);
   EXPECT_EQ(results.size(), matrix.size());
   EXPECT_EQ(db.runs(store.campaign).size(), matrix.size());
@@ -157,18 +159,17 @@ TEST(Captive, InterruptedBatchResumesFromTheDatabase) {
   for (std::string l; std::getline(in, l);) ++lines;
   EXPECT_EQ(lines, int(matrix.size()) + 1);
   FlakySolver third(1);  // would fail at once: everything must come from the database
-  EXPECT_NO_THROW(runMatrix(third, matrix, kRef, "", store, &served));
-  EXPECT_EQ(served, int(matrix.size()));
+  EXPECT_EQ(runMatrix(third, matrix, "", store).served, int(matrix.size()));
 }
 
 TEST(Captive, BatchWritesRowsAsItGoes) {
   auto solver = makePanelCaptiveSolver(suboffPreset("AFF-1"), kMesh, kRef);
-  std::vector<CaptiveCondition> m = {{"straight", 3.0}, {"drift", 3.0}};
+  std::vector<CaptiveCondition> m = {{CaptiveTest::Straight, 3.0}, {CaptiveTest::Drift, 3.0}};
   m[1].drift = 0.05;
   const std::string file = testing::TempDir() + "/captive_batch.csv";
   std::filesystem::remove(file);
-  runMatrix(*solver, m, kRef, file);
-  runMatrix(*solver, {m[0]}, kRef, file);  // appends, one header
+  runMatrix(*solver, m, file);
+  runMatrix(*solver, {m[0]}, file);  // appends, one header
   std::ifstream in(file);
   std::string line;
   int lines = 0, headers = 0;
@@ -186,11 +187,11 @@ TEST(Captive, BareHullViscousLiftGivesSideForceAndYawDamping) {
   PanelCaptiveOptions o;
   o.mesh = kMesh;
   auto solver = makePanelCaptiveSolver(v, o, kRef);
-  const auto results = runMatrix(*solver, embeddedMatrix(kRef.length), kRef, "");
+  const auto results = runMatrix(*solver, embeddedMatrix(kRef.length), "").runs;
   manta::coefficients::ExtractionOptions eo;
   eo.length = kRef.length;
   std::map<std::string, double> c;
-  for (const auto& f : manta::coefficients::extractCoefficients(toForceTable(results, "AFF-1"), eo))
+  for (const auto& f : manta::coefficients::extractCoefficients(CaptiveTable{"AFF-1", results}, eo))
     c[f.name] = f.value;
   const auto& hull = *v.hull;
   const double x0 = hopkinsSeparationStation(hull), S0 = M_PI * std::pow(hull.radius(x0), 2);
@@ -200,7 +201,7 @@ TEST(Captive, BareHullViscousLiftGivesSideForceAndYawDamping) {
   PanelCaptiveOptions with = o, without = o;
   with.hopkinsCrossFlow = without.hopkinsCrossFlow = false;
   without.hullViscousLift = false;
-  CaptiveCondition p{"drift", 3.0};
+  CaptiveCondition p{CaptiveTest::Drift, 3.0};
   p.drift = manta::kRadPerDeg;
   const double added = makePanelCaptiveSolver(v, with, kRef)->run(p).prime[1] -
                        makePanelCaptiveSolver(v, without, kRef)->run(p).prime[1];
@@ -226,23 +227,25 @@ TEST(Captive, RotarySlopesAreCentredDifferencesOfSlowArms) {
   auto solver = makePanelCaptiveSolver(v, o, kRef);
   std::vector<CaptiveCondition> arms;
   for (const auto& c : embeddedMatrix(kRef.length))
-    if (c.test.rfind("arm_", 0) == 0) arms.push_back(c);
+    if (c.test == CaptiveTest::ArmYaw || c.test == CaptiveTest::ArmPitch) arms.push_back(c);
   ASSERT_EQ(arms.size(), 16u);
-  const auto results = runMatrix(*solver, arms, kRef, "");
+  const auto results = runMatrix(*solver, arms, "").runs;
   manta::coefficients::ExtractionOptions eo;
   eo.length = kRef.length;
   std::map<std::string, double> fit;
-  for (const auto& f : manta::coefficients::extractCoefficients(toForceTable(results, "AFF-8 arms"), eo))
+  for (const auto& f : manta::coefficients::extractCoefficients(CaptiveTable{"AFF-8 arms", results}, eo))
     fit[f.name] = f.value;
-  auto centred = [&](const std::string& test, int load) {
+  auto centred = [&](CaptiveTest test, int load) {
     double plus = NAN, minus = NAN;
     for (const auto& r : results)
       if (r.condition.test == test && std::abs(std::abs(kRef.length / r.condition.armRadius) - 0.01) < 1e-12)
         (r.condition.armRadius > 0 ? plus : minus) = r.prime[load];
     return (plus - minus) / 0.02;
   };
-  for (const auto& [name, test, load] :
-       {std::tuple{"Yr", "arm_yaw", 1}, {"Nr", "arm_yaw", 5}, {"Zq", "arm_pitch", 2}, {"Mq", "arm_pitch", 4}}) {
+  for (const auto& [name, test, load] : {std::tuple{"Yr", CaptiveTest::ArmYaw, 1},
+                                         {"Nr", CaptiveTest::ArmYaw, 5},
+                                         {"Zq", CaptiveTest::ArmPitch, 2},
+                                         {"Mq", CaptiveTest::ArmPitch, 4}}) {
     const double d = centred(test, load);
     std::printf("%s: fitted %.6f, centred difference at r' = ±0.01 %.6f\n", name, fit[name], d);
     EXPECT_TRUE(manta::test::relNear(fit[name], d, 0.01)) << name;
@@ -255,7 +258,8 @@ TEST(Captive, RotarySlopesAreCentredDifferencesOfSlowArms) {
 TEST(Captive, RudderInDriftSuperposesInPotentialFlow) {
   const Vehicle v = suboffPreset("AFF-8");
   auto s = makePanelCaptiveSolver(v, potentialOnly(MeshOptions::forPanelCount(v, 1500)), kRef);
-  CaptiveCondition drift{"drift", 3.3436}, rudder{"rudder", 3.3436}, both{"rudder", 3.3436}, tow{"straight", 3.3436};
+  CaptiveCondition drift{CaptiveTest::Drift, 3.3436}, rudder{CaptiveTest::Rudder, 3.3436},
+      both{CaptiveTest::Rudder, 3.3436}, tow{CaptiveTest::Straight, 3.3436};
   drift.drift = both.drift = 6 * manta::kRadPerDeg;
   rudder.rudder = both.rudder = 10 * manta::kRadPerDeg;
   const auto d = s->run(drift), r = s->run(rudder), b = s->run(both), t = s->run(tow);
@@ -271,7 +275,7 @@ TEST(Captive, RudderInDriftSuperposesInPotentialFlow) {
 // sign; the sail (ahead of ξ0) is not a tail fin.
 TEST(Captive, TailInHullWakeActsOnTheCrossFlowShareOnly) {
   auto [a, b] = aff8WithAndWithoutTailWake();
-  CaptiveCondition rudder{"rudder", 3.3436}, drift{"drift", 3.0};
+  CaptiveCondition rudder{CaptiveTest::Rudder, 3.3436}, drift{CaptiveTest::Drift, 3.0};
   rudder.rudder = 10 * manta::kRadPerDeg;
   drift.drift = 6 * manta::kRadPerDeg;
   const auto ra = a->run(rudder), rb = b->run(rudder);
@@ -291,7 +295,7 @@ TEST(Captive, RingWingAndStrutsKeepDAlembert) {
   const Vehicle v = suboffPreset("AFF-6");
   for (int n : {1500, 3000}) {
     const PanelCaptiveOptions o = potentialOnly(MeshOptions::forPanelCount(v, n));
-    CaptiveCondition tow{"straight", 3.046};
+    CaptiveCondition tow{CaptiveTest::Straight, 3.046};
     const auto r = makePanelCaptiveSolver(v, o, kRef)->run(tow);
     const auto mesh = buildMesh(v, o.mesh);
     const auto R = resistance(v, mesh, 3.046, kRef.rho, kRef.nu);
@@ -308,7 +312,7 @@ TEST(Captive, RingWingAndStrutsKeepDAlembert) {
 // correction leaves it alone (a rolling circular hull puts no upwash on its fins).
 TEST(Captive, SteadyRollDampsAndKeepsTheFinsUpwashFree) {
   auto [a, b] = aff8WithAndWithoutTailWake();
-  CaptiveCondition plus{"roll", 3.0}, minus{"roll", 3.0};
+  CaptiveCondition plus{CaptiveTest::Roll, 3.0}, minus{CaptiveTest::Roll, 3.0};
   plus.armRadius = kRef.length / 0.05;
   minus.armRadius = -plus.armRadius;
   EXPECT_NEAR(plus.rotation().x(), 3.0 * 0.05 / kRef.length, 1e-15);

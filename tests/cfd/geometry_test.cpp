@@ -240,8 +240,8 @@ TEST(Geometry, ShippedVehicleFileReads) {
 TEST(Geometry, CaptiveMatrixFromToml) {
   const auto m = readCaptiveMatrix(manta::test::sourcePath("data/matrices/drift_coarse.toml"));
   ASSERT_EQ(m.size(), 8u);
-  EXPECT_EQ(m[0].test, "straight");
-  EXPECT_EQ(m[1].test, "drift");
+  EXPECT_EQ(m[0].test, CaptiveTest::Straight);
+  EXPECT_EQ(m[1].test, CaptiveTest::Drift);
   EXPECT_NEAR(m[1].drift, -8 * manta::kRadPerDeg, 1e-15);
   EXPECT_DOUBLE_EQ(m[7].speed, 3.0);
   auto refuses = [](const std::string& text, const std::string& pattern) {
@@ -268,7 +268,7 @@ TEST(Geometry, CaptiveMatrixFromToml) {
                         "[[run]]\ntest = \"stern_planes\"\nspeed = 3\nstern_planes_deg = 5\nincidence_deg = 4\n";
     const auto m = readCaptiveMatrix(f);
     ASSERT_EQ(m.size(), 5u);
-    EXPECT_EQ(m[0].test, "rudder");
+    EXPECT_EQ(m[0].test, CaptiveTest::Rudder);
     EXPECT_NEAR(m[0].rudder, -5 * manta::kRadPerDeg, 1e-15);
     EXPECT_EQ(m[0].drift, 0.0);
     EXPECT_NEAR(m[1].rudder, 5 * manta::kRadPerDeg, 1e-15);  // the swept key varies fastest

@@ -108,38 +108,38 @@ TEST(Junction, Aff8CaptiveTestsConvergeAndMirror) {
     std::vector<int> loads;
   };
   std::vector<Case> cases;
-  CaptiveCondition c{"drift", 3.0};
+  CaptiveCondition c{CaptiveTest::Drift, 3.0};
   c.drift = 10 * manta::kRadPerDeg;
   cases.push_back({c, {1, 5}});
-  c = {"incidence", 3.0};
+  c = {CaptiveTest::Incidence, 3.0};
   c.incidence = 10 * manta::kRadPerDeg;
   cases.push_back({c, {2, 4}});
-  c = {"rudder", 3.3436};
+  c = {CaptiveTest::Rudder, 3.3436};
   c.rudder = 10 * manta::kRadPerDeg;
   cases.push_back({c, {1, 5}});
-  c = {"stern_planes", 3.3436};
+  c = {CaptiveTest::SternPlanes, 3.3436};
   c.sternPlanes = 10 * manta::kRadPerDeg;
   cases.push_back({c, {2, 4}});
-  c = {"arm_yaw", 3.0};
+  c = {CaptiveTest::ArmYaw, 3.0};
   c.armRadius = 10;
   cases.push_back({c, {5}});
-  c = {"arm_pitch", 3.0};
+  c = {CaptiveTest::ArmPitch, 3.0};
   c.armRadius = 10;
   cases.push_back({c, {2, 4}});
   for (const auto& k : cases) {
     const auto ra = a->run(k.c), rb = b->run(k.c);
     for (int i : k.loads)
       EXPECT_LT(std::abs(ra.prime[i] - rb.prime[i]), 0.03 * std::abs(rb.prime[i]))
-          << k.c.test << " load " << i << ": " << ra.prime[i] << " vs " << rb.prime[i];
+          << toString(k.c.test) << " load " << i << ": " << ra.prime[i] << " vs " << rb.prime[i];
   }
-  CaptiveCondition p{"drift", 3.0}, m{"drift", 3.0};
+  CaptiveCondition p{CaptiveTest::Drift, 3.0}, m{CaptiveTest::Drift, 3.0};
   p.drift = 6 * manta::kRadPerDeg;
   m.drift = -p.drift;
   const auto rp = a->run(p), rm = a->run(m);
   EXPECT_NEAR(rp.prime[1], -rm.prime[1], 1e-9 * std::abs(rp.prime[1]));
   EXPECT_NEAR(rp.prime[5], -rm.prime[5], 1e-9 * std::abs(rp.prime[5]));
   EXPECT_NEAR(rp.prime[2], rm.prime[2], 1e-9 * std::abs(rp.prime[2]));  // the sail's vertical force is even in β
-  CaptiveCondition rudder{"rudder", 3.3436}, back{"rudder", 3.3436};
+  CaptiveCondition rudder{CaptiveTest::Rudder, 3.3436}, back{CaptiveTest::Rudder, 3.3436};
   rudder.rudder = 10 * manta::kRadPerDeg;
   back.rudder = -rudder.rudder;
   const auto r1 = a->run(rudder), r2 = a->run(back);
@@ -190,7 +190,8 @@ TEST(Junction, OnsetFlowWakesMirrorAndReachTheStraightTow) {
   o.mesh = MeshOptions::forPanelCount(v, 1500);
   o.wake = WakeModel::OnsetFlow;
   auto s = makePanelCaptiveSolver(v, o, kRef);
-  CaptiveCondition p{"drift", 3.0}, m{"drift", 3.0}, arm{"arm_yaw", 3.0}, tow{"straight", 3.0};
+  CaptiveCondition p{CaptiveTest::Drift, 3.0}, m{CaptiveTest::Drift, 3.0}, arm{CaptiveTest::ArmYaw, 3.0},
+      tow{CaptiveTest::Straight, 3.0};
   p.drift = 6 * manta::kRadPerDeg;
   m.drift = -p.drift;
   arm.armRadius = 1e8;  // r′ = 4e-8: the rotary loads (Y′r r′ ≈ 3e-10) are below the bound
@@ -235,7 +236,8 @@ TEST(Junction, Aff8CorrectedLoadsConverge) {
   coarse.mesh = MeshOptions::forPanelCount(v, 2000);
   fine.mesh = MeshOptions::forPanelCount(v, 4000);
   auto a = makePanelCaptiveSolver(v, coarse, kRef), b = makePanelCaptiveSolver(v, fine, kRef);
-  CaptiveCondition drift{"drift", 3.0}, incidence{"incidence", 3.0}, yaw{"arm_yaw", 3.0}, pitch{"arm_pitch", 3.0};
+  CaptiveCondition drift{CaptiveTest::Drift, 3.0}, incidence{CaptiveTest::Incidence, 3.0},
+      yaw{CaptiveTest::ArmYaw, 3.0}, pitch{CaptiveTest::ArmPitch, 3.0};
   drift.drift = 10 * manta::kRadPerDeg;
   incidence.incidence = 10 * manta::kRadPerDeg;
   yaw.armRadius = pitch.armRadius = 10;
@@ -243,8 +245,9 @@ TEST(Junction, Aff8CorrectedLoadsConverge) {
        {std::pair{drift, std::vector<int>{1, 5}}, {incidence, {2, 4}}, {yaw, {1, 5}}, {pitch, {2, 4}}}) {
     const auto ra = a->run(c), rb = b->run(c);
     for (int i : loads) {
-      std::printf("%s load %d: %.6f (2k) %.6f (4k)\n", c.test.c_str(), i, ra.prime[i], rb.prime[i]);
-      EXPECT_LT(std::abs(ra.prime[i] - rb.prime[i]), 0.03 * std::abs(rb.prime[i])) << c.test << " " << i;
+      std::printf("%s load %d: %.6f (2k) %.6f (4k)\n", std::string(toString(c.test)).c_str(), i, ra.prime[i],
+                  rb.prime[i]);
+      EXPECT_LT(std::abs(ra.prime[i] - rb.prime[i]), 0.03 * std::abs(rb.prime[i])) << toString(c.test) << " " << i;
     }
   }
 }

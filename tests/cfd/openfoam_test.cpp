@@ -1,6 +1,8 @@
 // The OpenFOAM back end: force-file parsing and convergence (always), and where OpenFOAM is
 // installed (scripts/setup.sh installs it) the whole chain on cases small enough for CI: a
 // sphere at Re = 100, the body-free rotating frame of the arm, and failed runs.
+#include "manta/cfd/openfoam.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include "manta/cfd/openfoam.hpp"
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/database.hpp"
 #include "test_support.hpp"
@@ -17,7 +18,9 @@ using namespace manta::cfd;
 namespace fs = std::filesystem;
 
 namespace {
-bool haveOpenFoam() { return std::system("command -v simpleFoam > /dev/null 2>&1 && command -v snappyHexMesh > /dev/null 2>&1") == 0; }
+bool haveOpenFoam() {
+  return std::system("command -v simpleFoam > /dev/null 2>&1 && command -v snappyHexMesh > /dev/null 2>&1") == 0;
+}
 
 void write(const fs::path& f, const std::string& text) {
   fs::create_directories(f.parent_path());
@@ -53,8 +56,8 @@ TEST(OpenFoamForces, ReadsV1912FilesRestartsAndSuffixedReruns) {
   writeV1912(c / "postProcessing/forces/8", "", 9, 12, 300);   // restart at 8
   const auto h = readFoamForces(c);
   ASSERT_EQ(h.time.size(), 12u);
-  EXPECT_DOUBLE_EQ(h.loads[0][0], 201);    // from force_0.dat
-  EXPECT_DOUBLE_EQ(h.loads[8][0], 309);    // the restart overrides
+  EXPECT_DOUBLE_EQ(h.loads[0][0], 201);  // from force_0.dat
+  EXPECT_DOUBLE_EQ(h.loads[8][0], 309);  // the restart overrides
   EXPECT_DOUBLE_EQ(h.loads[11][5], 6 + 12);
   EXPECT_DOUBLE_EQ(h.loads[3][1], 2);
   EXPECT_DOUBLE_EQ(h.loads[3][4], 5);
@@ -119,11 +122,11 @@ TEST(OpenFoamOptions, BadOptionsNameTheField) {
 // Still water seen from the arm's frame: −V_B − Ω×r, so at the body origin the water comes at
 // −U along x, and on the pivot (r = R₀ towards the centre of the turn) it is at rest.
 TEST(OpenFoamRotatingFrame, RelativeVelocityOfStillWater) {
-  CaptiveCondition arm{"arm_yaw", 3.0};
+  CaptiveCondition arm{CaptiveTest::ArmYaw, 3.0};
   arm.armRadius = 10;
   EXPECT_TRUE(armRelativeVelocity(arm, Eigen::Vector3d::Zero()).isApprox(Eigen::Vector3d(-3, 0, 0)));
   EXPECT_LT(armRelativeVelocity(arm, Eigen::Vector3d(0, 10, 0)).norm(), 1e-12);  // the pivot, to starboard
-  CaptiveCondition pitch{"arm_pitch", 3.0};
+  CaptiveCondition pitch{CaptiveTest::ArmPitch, 3.0};
   pitch.armRadius = 12;
   EXPECT_LT(armRelativeVelocity(pitch, Eigen::Vector3d(0, 0, -12)).norm(), 1e-12);  // above, for q > 0
 }
@@ -133,7 +136,7 @@ TEST(OpenFoamRotatingFrame, RelativeVelocityOfStillWater) {
 // as it should when the source is missing or has the wrong sign).
 TEST(OpenFoamRotatingFrame, SourceKeepsStillWaterStill) {
   if (!haveOpenFoam()) GTEST_SKIP() << "OpenFOAM not installed";
-  CaptiveCondition arm{"arm_yaw", 3.0};
+  CaptiveCondition arm{CaptiveTest::ArmYaw, 3.0};
   arm.armRadius = 10;  // r' = 0.43 for SUBOFF: Ω = 0.3 rad/s
   double err[2];
   for (int withSource = 1; withSource >= 0; --withSource) {
@@ -176,17 +179,17 @@ TEST(OpenFoamChain, SphereDragAtReynolds100) {
   auto solver = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 6000), o, vf.reference);
   manta::coefficients::Database db((work / "manta.db").string());
   const CaptiveStore store{&db, db.campaign("sphere", "hash", "openfoam", "coarse laminar")};
-  const std::vector<CaptiveCondition> m = {{"straight", 1.0}};
-  std::vector<CaptiveRunFailure> failures;
-  const auto r = runMatrix(*solver, m, vf.reference, "", store, nullptr, &failures);
-  ASSERT_TRUE(failures.empty()) << failures.front().what();
+  const std::vector<CaptiveCondition> m = {{CaptiveTest::Straight, 1.0}};
+  const auto batch = runMatrix(*solver, m, "", store);
+  const auto& r = batch.runs;
+  ASSERT_TRUE(batch.failures.empty()) << batch.failures.front().what();
   ASSERT_EQ(r.size(), 1u);
   const double D = 1.0, q = 0.5 * vf.reference.rho * 1.0 * 1.0;
   const double CD = -r[0].loads[0] / (q * M_PI * D * D / 4);
   EXPECT_NEAR(CD, 1.09, 0.05 * 1.09);
-  EXPECT_NEAR(r[0].prime[0], r[0].loads[0] / q, 1e-12);      // X' = X / (½ρU²L²), L = D = 1
+  EXPECT_NEAR(r[0].prime[0], r[0].loads[0] / q, 1e-12);                 // X' = X / (½ρU²L²), L = D = 1
   EXPECT_LT(std::abs(r[0].loads[1]), 0.005 * std::abs(r[0].loads[0]));  // axisymmetric: no side force
-  EXPECT_GT(r[0].panels, 10000);  // cells of the mesh
+  EXPECT_GT(r[0].panels, 10000);                                        // cells of the mesh
   EXPECT_NE(r[0].notes.find("; converged"), std::string::npos) << r[0].notes;
   EXPECT_EQ(r[0].notes.find("NOT converged"), std::string::npos) << r[0].notes;
   RecordProperty("sphere_CD", std::to_string(CD));
@@ -194,9 +197,7 @@ TEST(OpenFoamChain, SphereDragAtReynolds100) {
   const auto rows = db.runs(store.campaign);
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_DOUBLE_EQ(rows[0].loads[0], r[0].loads[0]);
-  int served = 0;
-  runMatrix(*solver, m, vf.reference, "", store, &served);
-  EXPECT_EQ(served, 1);
+  EXPECT_EQ(runMatrix(*solver, m, "", store).served, 1);
 }
 
 // A failing run is recorded with its log tail and does not stop the batch; the failing case is
@@ -210,12 +211,13 @@ TEST(OpenFoamChain, FailedRunIsRecordedAndTheOthersGoOn) {
   o.iterations = 40;
   o.window = 10;
   o.workDir = work / "cases";
-  const std::vector<CaptiveCondition> m = {{"straight", 0.5}, {"straight", 1.0}};
+  const std::vector<CaptiveCondition> m = {{CaptiveTest::Straight, 0.5}, {CaptiveTest::Straight, 1.0}};
   // Prepare only: both cases written, nothing run.
   o.mode = OpenFoamOptions::Mode::Prepare;
   auto prep = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 2000), o, vf.reference);
-  std::vector<CaptiveRunFailure> failures;
-  EXPECT_TRUE(runMatrix(*prep, m, vf.reference, "", {}, nullptr, &failures).empty());
+  const auto prepared = runMatrix(*prep, m, "");
+  EXPECT_TRUE(prepared.runs.empty());
+  auto failures = prepared.failures;
   ASSERT_EQ(failures.size(), 2u);
   EXPECT_TRUE(failures[0].pending);
   for (const auto& c : m) EXPECT_TRUE(fs::exists(o.workDir / foamCaseName(c) / "Allrun"));
@@ -229,8 +231,9 @@ TEST(OpenFoamChain, FailedRunIsRecordedAndTheOthersGoOn) {
   auto solver = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 2000), o, vf.reference);
   manta::coefficients::Database db((work / "manta.db").string());
   const CaptiveStore store{&db, db.campaign("sphere", "hash", "openfoam", "coarse laminar")};
-  failures.clear();
-  const auto r = runMatrix(*solver, m, vf.reference, "", store, nullptr, &failures);
+  const auto ran = runMatrix(*solver, m, "", store);
+  const auto& r = ran.runs;
+  failures = ran.failures;
   ASSERT_EQ(r.size(), 1u);  // the second run went on
   EXPECT_DOUBLE_EQ(r[0].condition.speed, 1.0);
   ASSERT_EQ(failures.size(), 1u);
@@ -244,8 +247,9 @@ TEST(OpenFoamChain, FailedRunIsRecordedAndTheOthersGoOn) {
   // Collect: the finished case is read, the failed one has no .manta_done and is pending.
   o.mode = OpenFoamOptions::Mode::Collect;
   auto collect = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 2000), o, vf.reference);
-  failures.clear();
-  const auto c = runMatrix(*collect, m, vf.reference, "", {}, nullptr, &failures);
+  const auto collected = runMatrix(*collect, m, "");
+  const auto& c = collected.runs;
+  failures = collected.failures;
   ASSERT_EQ(c.size(), 1u);
   EXPECT_DOUBLE_EQ(c[0].loads[0], r[0].loads[0]);
   ASSERT_EQ(failures.size(), 1u);

@@ -17,12 +17,12 @@ std::string freshFile(const std::string& name) {
   for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(f + ext);
   return f;
 }
-StoredRun run(const std::string& test, double drift, double Yp) {
-  StoredRun r;
-  r.row.test = test;
-  r.row.speed = 3.0;
-  r.row.drift = drift;
-  r.row.prime[1] = Yp;
+CaptiveRun run(CaptiveTest test, double drift, double Yp) {
+  CaptiveRun r;
+  r.condition.test = test;
+  r.condition.speed = 3.0;
+  r.condition.drift = drift;
+  r.prime[1] = Yp;
   r.loads[1] = Yp * 4491 * 18.16;
   r.panels = 1234;
   r.wallTime = 0.02;
@@ -41,21 +41,21 @@ TEST(Database, StoresFindsAndNeverDuplicatesRuns) {
     EXPECT_EQ(db.campaign("SUBOFF", fingerprint("geometry A"), "panel", "mesh 40 16"), c1);
     const auto c2 = db.campaign("SUBOFF", fingerprint("geometry B"), "panel", "mesh 40 16");
     EXPECT_NE(c2, c1);
-    db.insertRun(c1, run("drift", 0.0349, 0.0011));
-    db.insertRun(c1, run("drift", -0.0349, -0.0011));
-    db.insertRun(c1, run("drift", 0.0349, 0.9999));  // the same condition again: ignored
+    db.insertRun(c1, run(CaptiveTest::Drift, 0.0349, 0.0011));
+    db.insertRun(c1, run(CaptiveTest::Drift, -0.0349, -0.0011));
+    db.insertRun(c1, run(CaptiveTest::Drift, 0.0349, 0.9999));  // the same condition again: ignored
     EXPECT_TRUE(db.runs(c2).empty());
   }
   Database db(f);
   const auto all = db.runs(c1);
   ASSERT_EQ(all.size(), 2u);
-  ForceRow q;
-  q.test = "drift";
+  CaptiveCondition q;
+  q.test = CaptiveTest::Drift;
   q.speed = 3.0;
   q.drift = 0.0349;
   const auto found = db.findRun(c1, q);
   ASSERT_TRUE(found.has_value());
-  EXPECT_DOUBLE_EQ(found->row.prime[1], 0.0011);
+  EXPECT_DOUBLE_EQ(found->prime[1], 0.0011);
   EXPECT_EQ(found->panels, 1234);
   q.drift = 0.0350;
   EXPECT_FALSE(db.findRun(c1, q).has_value());
@@ -65,7 +65,7 @@ TEST(Database, FitsKeepTheirCoefficientsAndProvenance) {
   const std::string f = freshFile("fits.db");
   Database db(f);
   const auto c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
-  db.insertRun(c, run("drift", 0.1, 0.007));
+  db.insertRun(c, run(CaptiveTest::Drift, 0.1, 0.007));
   EXPECT_TRUE(db.latestFit(c).empty());
   std::vector<FittedCoefficient> fit = {{"Yv", -0.0305, 4.9e-5, 0.99999, 15, -0.24, 0.24, "Y' = Yv v' + Yv|v| v'|v'|"},
                                         {"Nv", -0.0149, 2.4e-5, 0.99998, 15, -0.24, 0.24, "N' = ..."}};

@@ -15,34 +15,40 @@ using namespace manta::coefficients;
 namespace {
 const double L = 4.261;
 
+CaptiveRun runOf(const CaptiveCondition& c) {
+  CaptiveRun r;
+  r.condition = c;
+  return r;
+}
+
 // A table synthesised from known coefficients in the extraction's model forms.
-ForceTable synthetic(double noise, unsigned seed) {
+CaptiveTable synthetic(double noise, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> e(0.0, noise);
   auto odd = [](double x) { return x * std::abs(x); };
-  ForceTable t;
+  CaptiveTable t;
   t.source = "synthetic";
   for (int d = -14; d <= 14; d += 2) {
-    ForceRow r{"drift", 3.0, d * manta::kRadPerDeg};
-    const double v = -std::sin(r.drift);
+    CaptiveRun r = runOf({CaptiveTest::Drift, 3.0, d * manta::kRadPerDeg});
+    const double v = -std::sin(r.condition.drift);
     r.prime[1] = -0.0305 * v - 0.084 * odd(v) + e(rng);
     r.prime[5] = -0.0149 * v + 0.0033 * odd(v) + e(rng);
-    t.rows.push_back(r);
+    t.runs.push_back(r);
   }
   for (double R : {10.0, 12.0, 14.0, 16.0}) {
-    ForceRow r{"arm_yaw", 3.0};
-    r.armRadius = R;
+    CaptiveRun r = runOf({CaptiveTest::ArmYaw, 3.0});
+    r.condition.armRadius = R;
     const double rr = L / R;
     r.prime[1] = 0.0053 * rr + 0.0006 * rr * rr + e(rng);
     r.prime[5] = -0.0044 * rr - 0.0022 * rr * rr + e(rng);
-    t.rows.push_back(r);
+    t.runs.push_back(r);
   }
   for (int d = -10; d <= 10; d += 5) {
-    ForceRow r{"rudder", 3.3436};
-    r.rudder = d * manta::kRadPerDeg;
-    r.prime[1] = 0.0059 * r.rudder + 0.002 * odd(r.rudder) + e(rng);
-    r.prime[5] = -0.0022 * r.rudder - 0.0009 * odd(r.rudder) + e(rng);
-    t.rows.push_back(r);
+    CaptiveRun r = runOf({CaptiveTest::Rudder, 3.3436});
+    r.condition.rudder = d * manta::kRadPerDeg;
+    r.prime[1] = 0.0059 * r.condition.rudder + 0.002 * odd(r.condition.rudder) + e(rng);
+    r.prime[5] = -0.0022 * r.condition.rudder - 0.0009 * odd(r.condition.rudder) + e(rng);
+    t.runs.push_back(r);
   }
   return t;
 }
@@ -108,17 +114,17 @@ TEST(Extraction, ReadsTheCaptiveCsvAndCountsARepeatOnce) {
                               "drift,3,2,0,0,0,0,0,0,0,0,0,0,0,-0.001,0.0011,0,0,0,0.0005,100,0.01,panel\n"
                               "straight,3,0,0,0,0,0,0,0,0,0,0,0,0,-0.001,0,0,0,0,0,100,0.01,panel\n"
                               "drift,3,2,0,0,0,0,0,0,0,0,0,0,0,-0.001,0.0011,0,0,0,0.0005,100,0.02,panel\n");
-  const auto t = readForceTable(f);
-  ASSERT_EQ(t.rows.size(), 2u);
-  EXPECT_DOUBLE_EQ(t.rows[0].prime[1], 0.0011);
-  EXPECT_NEAR(t.rows[0].drift, 2 * manta::kRadPerDeg, 1e-15);
+  const auto t = readCaptiveCsv(f);
+  ASSERT_EQ(t.runs.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.runs[0].prime[1], 0.0011);
+  EXPECT_NEAR(t.runs[0].condition.drift, 2 * manta::kRadPerDeg, 1e-15);
 }
 
 // Bad tables name the file, the place and the fault.
 TEST(Extraction, BadTablesAreRefused) {
   auto refuses = [](const std::string& file, const std::string& pattern) {
     try {
-      readForceTable(file);
+      readCaptiveCsv(file);
       ADD_FAILURE() << file << " accepted";
     } catch (const InputError& e) {
       EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
@@ -138,11 +144,11 @@ TEST(Extraction, BadTablesAreRefused) {
   refuses(write("test.csv", kHeader + "spin,3,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,1,panel\n"),
           "test.csv: line 2, test: unknown test");
   // Too few points for a two-term model.
-  ForceTable few;
+  CaptiveTable few;
   few.source = "few.csv";
   for (int d : {-2, 2}) {
-    ForceRow r{"drift", 3.0, d * manta::kRadPerDeg};
-    few.rows.push_back(r);
+    CaptiveRun r = runOf({CaptiveTest::Drift, 3.0, d * manta::kRadPerDeg});
+    few.runs.push_back(r);
   }
   ExtractionOptions o;
   o.length = L;
@@ -188,21 +194,21 @@ TEST(Extraction, AssembledSetTakesTheFitsAndKeepsTheRest) {
 TEST(Extraction, JointFitOfOneEquation) {
   ExtractionOptions o;
   o.length = L;
-  const ForceTable t = synthetic(0.0, 3);
+  const CaptiveTable t = synthetic(0.0, 3);
   const auto joint = jointFit(t, 'Y', o);
   EXPECT_NEAR(valueOf(joint, "Yv"), -0.0305, 1e-10);
   EXPECT_NEAR(valueOf(joint, "Yr"), 0.0053, 1e-10);
   EXPECT_NEAR(valueOf(joint, "Ydr"), 0.0059, 1e-10);
-  ForceTable mixed;
+  CaptiveTable mixed;
   mixed.source = "mixed";
   auto odd = [](double x) { return x * std::abs(x); };
   for (int d = -8; d <= 8; d += 4)
     for (int r = -10; r <= 10; r += 5) {
-      ForceRow row{"drift", 3.0, d * manta::kRadPerDeg};
-      row.rudder = r * manta::kRadPerDeg;
-      const double v = -std::sin(row.drift);
-      row.prime[5] = -0.0149 * v + 0.0033 * odd(v) - 0.0022 * row.rudder - 0.0009 * odd(row.rudder);
-      mixed.rows.push_back(row);
+      CaptiveRun row = runOf({CaptiveTest::Drift, 3.0, d * manta::kRadPerDeg});
+      row.condition.rudder = r * manta::kRadPerDeg;
+      const double v = -std::sin(row.condition.drift);
+      row.prime[5] = -0.0149 * v + 0.0033 * odd(v) - 0.0022 * row.condition.rudder - 0.0009 * odd(row.condition.rudder);
+      mixed.runs.push_back(row);
     }
   const auto n = jointFit(mixed, 'N', o);
   EXPECT_NEAR(valueOf(n, "Nv"), -0.0149, 1e-9);
@@ -213,13 +219,13 @@ TEST(Extraction, JointFitOfOneEquation) {
 // The cubic alternative: data made with v³ are fitted exactly by the cubic form (Y'vvv) and
 // less well by the Feldman v|v| form, which is how the seed's odd/even comparison is made.
 TEST(Extraction, CubicFormForTheOddEvenComparison) {
-  ForceTable t;
+  CaptiveTable t;
   t.source = "cubic";
   for (int d = -14; d <= 14; d += 2) {
-    ForceRow r{"drift", 3.0, d * manta::kRadPerDeg};
-    const double v = -std::sin(r.drift);
+    CaptiveRun r = runOf({CaptiveTest::Drift, 3.0, d * manta::kRadPerDeg});
+    const double v = -std::sin(r.condition.drift);
     r.prime[1] = -0.03 * v - 0.5 * v * v * v;
-    t.rows.push_back(r);
+    t.runs.push_back(r);
   }
   ExtractionOptions o;
   o.length = L;
@@ -240,29 +246,29 @@ TEST(Extraction, CubicFormForTheOddEvenComparison) {
 TEST(Extraction, CombinedRunsStayOutOfSweepsAndTwoSidedArmsFitAnOffset) {
   ExtractionOptions o;
   o.length = L;
-  ForceTable t = synthetic(0.0, 1);
-  ForceRow combined{"rudder", 3.3436, 6 * manta::kRadPerDeg};
-  combined.rudder = 10 * manta::kRadPerDeg;
+  CaptiveTable t = synthetic(0.0, 1);
+  CaptiveRun combined = runOf({CaptiveTest::Rudder, 3.3436, 6 * manta::kRadPerDeg});
+  combined.condition.rudder = 10 * manta::kRadPerDeg;
   combined.prime[1] = 1.0;  // far off any sweep's model
-  t.rows.push_back(combined);
-  combined.test = "drift";
-  t.rows.push_back(combined);
-  ForceRow armInIncidence{"arm_yaw", 3.0, 0, 4 * manta::kRadPerDeg, 12};
+  t.runs.push_back(combined);
+  combined.condition.test = CaptiveTest::Drift;
+  t.runs.push_back(combined);
+  CaptiveRun armInIncidence = runOf({CaptiveTest::ArmYaw, 3.0, 0, 4 * manta::kRadPerDeg, 12});
   armInIncidence.prime[1] = armInIncidence.prime[5] = 1.0;
-  t.rows.push_back(armInIncidence);
+  t.runs.push_back(armInIncidence);
   const auto c = extractCoefficients(t, o);
   EXPECT_NEAR(valueOf(c, "Yv"), -0.0305, 1e-12);
   EXPECT_NEAR(valueOf(c, "Ydr"), 0.0059, 1e-12);
   EXPECT_NEAR(valueOf(c, "Yr"), 0.0053, 1e-11);
   // Pitch arms of both senses with an offset Z0 in Z′ and M′.
-  ForceTable p;
+  CaptiveTable p;
   p.source = "pitch";
   for (double rate : {-0.05, -0.01, 0.01, 0.05, 0.27, 0.3, 0.36, 0.43}) {
-    ForceRow r{"arm_pitch", 3.0};
-    r.armRadius = L / rate;
+    CaptiveRun r = runOf({CaptiveTest::ArmPitch, 3.0});
+    r.condition.armRadius = L / rate;
     r.prime[2] = -2e-5 - 0.0094 * rate - 0.0018 * rate * std::abs(rate);
     r.prime[4] = 1e-5 - 0.0043 * rate - 0.0008 * rate * std::abs(rate);
-    p.rows.push_back(r);
+    p.runs.push_back(r);
   }
   const auto q = extractCoefficients(p, o);
   EXPECT_NEAR(valueOf(q, "Zq"), -0.0094, 1e-11);

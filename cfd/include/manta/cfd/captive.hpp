@@ -1,11 +1,8 @@
 // Virtual captive tests: the interface every CFD solver implements, the test matrix, and
 // the batch runner that writes one CSV row per condition as it goes.
 //
-// Conditions follow the seed method (shared/seed/method.md): straight tow at speed U,
-// oblique tow in drift β (v = −U sin β, so v' = −β) and incidence α (w = U sin α),
-// rotating arm in yaw or pitch at radius R (r = U/R or q = U/R, the body origin on the
-// arm), and control deflections. Forces and moments are in body axes about the vehicle's
-// moment origin; nondimensional forms divide by ½ρU²L² and ½ρU²L³.
+// Conditions and runs are those of coefficients/captive_run.hpp (the seed's tests, body axes,
+// loads about the vehicle's moment origin).
 #pragma once
 
 #include <Eigen/Dense>
@@ -20,25 +17,19 @@
 
 #include "manta/cfd/mesh.hpp"
 #include "manta/cfd/panel_method.hpp"
+#include "manta/coefficients/captive_run.hpp"
 #include "manta/coefficients/database.hpp"
 #include "manta/coefficients/extraction.hpp"
+#include "manta/common/messages.hpp"
 
 namespace manta::cfd {
 
-struct CaptiveCondition {
-  /// straight | drift | incidence | arm_yaw | arm_pitch | rudder | stern_planes; and roll, a steady
-  /// roll about the body's x axis at p = U/armRadius (p′ = L/R), which the pipeline uses for K′p
-  /// (not a test of the matrices or fits)
-  std::string test = "straight";
-  double speed = 1;      ///< U, speed of the body origin [m/s]
-  double drift = 0;      ///< β [rad]
-  double incidence = 0;  ///< α [rad]
-  double armRadius = 0;  ///< R [m], 0 = no rotation; R < 0: the other sense (r, q = U/R < 0)
-  double rudder = 0, sternPlanes = 0, bowPlanes = 0;  ///< deflections [rad], spec §1.2 signs
-  /// Body-origin velocity (u, v, w) and rotation (p, q, r) of this condition.
-  Eigen::Vector3d velocity() const;
-  Eigen::Vector3d rotation() const;
-};
+// The run description (test kind, condition, run with its loads, the captive CSV) is the one of
+// coefficients/captive_run.hpp, which the database and the fits share.
+using coefficients::CaptiveCondition;
+using coefficients::CaptiveRun;
+using coefficients::CaptiveTable;
+using coefficients::CaptiveTest;
 
 /// Reference quantities of a captive-test campaign.
 struct CaptiveReference {
@@ -46,16 +37,11 @@ struct CaptiveReference {
   double nu = 1.0e-6;          ///< kinematic viscosity [m^2/s]
   double length = 1;           ///< L [m]
   double originAftOfNose = 0;  ///< moment origin [m]
-};
-
-struct CaptiveResult {
-  CaptiveCondition condition;
-  Eigen::Matrix<double, 6, 1> loads = Eigen::Matrix<double, 6, 1>::Zero();  ///< X Y Z [N], K M N [N m]
-  Eigen::Matrix<double, 6, 1> prime = Eigen::Matrix<double, 6, 1>::Zero();  ///< X' … N'
-  int panels = 0;
-  double wallTime = 0;  ///< [s]
-  std::string solver;
-  std::string notes;
+  /// Calls visit(name, value) for every field (each changes a result): the campaign key.
+  template <class Visit>
+  void forEachSetting(Visit&& visit) const {
+    visit("rho", rho), visit("nu", nu), visit("L", length), visit("origin", originAftOfNose);
+  }
 };
 
 /// A run that did not give a result: the solver failed or diverged (recorded with its log
@@ -71,10 +57,15 @@ class CaptiveSolver {
  public:
   virtual ~CaptiveSolver() = default;
   virtual std::string name() const = 0;
-  virtual CaptiveResult run(const CaptiveCondition& condition) = 0;
+  virtual CaptiveRun run(const CaptiveCondition& condition) = 0;
   /// 6×6 added-mass matrix about the moment origin, body axes, SI (kg, kg m, kg m²), for a
   /// solver that can give it (potential flow); steady RANS cannot.
   virtual std::optional<Eigen::Matrix<double, 6, 6>> addedMass() { return std::nullopt; }
+  /// Where the solver's progress and warnings go (meshing, running, unconverged forces).
+  void setMessageHandler(MessageHandler handler) { messages_ = std::move(handler); }
+
+ protected:
+  MessageHandler messages_;
 };
 
 /// The added-mass matrix in the prime system: m_ij / (½ρ L^(3 + [i ≥ 3] + [j ≥ 3])).
@@ -91,6 +82,9 @@ enum class DeflectionModel {
   /// per deflection state. For checking the linearised model.
   Geometry,
 };
+/// The names of the deflection models (--deflection linearised|geometry).
+inline constexpr EnumName<DeflectionModel> kDeflectionModelNames[] = {{DeflectionModel::Linearised, "linearised"},
+                                                                      {DeflectionModel::Geometry, "geometry"}};
 
 /// Options of the embedded solver; validate() throws std::invalid_argument naming the field.
 struct PanelCaptiveOptions {
@@ -123,7 +117,38 @@ struct PanelCaptiveOptions {
   /// the surface's aspect ratio), in every run, deflections included.
   bool viscousSectionLift = true;
   void validate() const { mesh.validate(); }
+  /// Calls visit(name, value) for every field that changes a result (the mesh's too): the
+  /// campaign key of the database is built from it, so a field added above must be listed here
+  /// or runs made with another value of it would be served as if they were the same.
+  template <class Visit>
+  void forEachSetting(Visit&& visit) const {
+    mesh.forEachSetting(visit);
+    visit("deflection", enumName(kDeflectionModelNames, deflection));
+    visit("wake", enumName(kWakeModelNames, wake));
+    visit("friction", friction), visit("hull_crossflow", hullCrossFlow);
+    visit("appendage_crossflow", appendageCrossFlow), visit("hull_lift", hullViscousLift);
+    visit("hopkins_crossflow", hopkinsCrossFlow), visit("appendage_bl", appendageBoundaryLayer);
+    visit("tail_wake", tailInHullWake), visit("section_lift", viscousSectionLift);
+  }
 };
+
+/// The viscous corrections of the embedded solver by name, as the command line switches them off
+/// (--without friction,tail-wake,…) and Python names them: each the switch it sets.
+struct ViscousCorrection {
+  std::string_view name;
+  bool PanelCaptiveOptions::*flag;
+};
+inline constexpr ViscousCorrection kViscousCorrections[] = {
+    {"friction", &PanelCaptiveOptions::friction},
+    {"hull-crossflow", &PanelCaptiveOptions::hullCrossFlow},
+    {"appendage-crossflow", &PanelCaptiveOptions::appendageCrossFlow},
+    {"hull-lift", &PanelCaptiveOptions::hullViscousLift},
+    {"hopkins-crossflow", &PanelCaptiveOptions::hopkinsCrossFlow},
+    {"boundary-layer", &PanelCaptiveOptions::appendageBoundaryLayer},
+    {"tail-wake", &PanelCaptiveOptions::tailInHullWake},
+    {"section-lift", &PanelCaptiveOptions::viscousSectionLift}};
+/// Switches the named corrections off; throws std::invalid_argument for an unknown name.
+void switchOffCorrections(PanelCaptiveOptions& options, const std::vector<std::string>& names);
 
 /// The embedded solver: panel method plus the viscous corrections of viscous.hpp.
 std::unique_ptr<CaptiveSolver> makePanelCaptiveSolver(const Vehicle& vehicle, const PanelCaptiveOptions& options,
@@ -148,23 +173,29 @@ struct CaptiveStore {
   std::int64_t campaign = 0;
 };
 
-/// Runs a matrix. Without a store each result is appended to `csv` (flushed per row) when the
-/// path is not empty. With a store every run is looked up first (served from the database if
-/// it is there) and otherwise computed and stored at once, so an interrupted batch resumes where
-/// it stopped; `csv` is then written whole (atomically) at the end. `served` (optional) counts
-/// the runs that came from the database. A run whose solver throws CaptiveRunFailure is left
-/// out of the results and the batch goes on: failures (not pending ones) are recorded in the
-/// database with their message, and every one is appended to `failures` when given.
-std::vector<CaptiveResult> runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
-                                     const CaptiveReference& reference, const std::filesystem::path& csv,
-                                     const CaptiveStore& store = {}, int* served = nullptr,
-                                     std::vector<CaptiveRunFailure>* failures = nullptr);
+/// What a batch did: its runs (in matrix order; a failed or pending run is left out), how many
+/// were computed and how many served from the database, the failures with their reasons, and
+/// the wall time.
+struct CaptiveBatch {
+  std::vector<CaptiveRun> runs;
+  int computed = 0, served = 0;
+  std::vector<CaptiveRunFailure> failures;  ///< failed runs and pending ones (OpenFOAM prepare/collect)
+  double wallTime = 0;                      ///< [s]
+  int failed() const;
+  int pending() const;
+  /// The runs as a table for the fits (extraction.hpp), `source` naming where they came from.
+  CaptiveTable table(const std::string& source) const { return {source, runs}; }
+};
 
-/// The results as a force table for the coefficient fits (coefficients/extraction.hpp).
-coefficients::ForceTable toForceTable(const std::vector<CaptiveResult>& results, const std::string& source);
-
-/// CSV header and row of a result (angles in degrees).
-std::string captiveCsvHeader();
-std::string captiveCsvRow(const CaptiveResult& r);
+/// Runs a matrix. Without a store each run is appended to `csv` (flushed per row) when the path
+/// is not empty. With a store every run is looked up first (served from the database if it is
+/// there) and otherwise computed and stored at once, so an interrupted batch resumes where it
+/// stopped; `csv` is then written whole (atomically) at the end. A run whose solver throws
+/// CaptiveRunFailure is left out of the runs and the batch goes on: failures (not pending ones)
+/// are recorded in the database with their message. Progress (one message per run) and
+/// failures go to `messages`, which the solver's own messages go to as well.
+CaptiveBatch runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
+                       const std::filesystem::path& csv, const CaptiveStore& store = {},
+                       const MessageHandler& messages = {});
 
 }  // namespace manta::cfd

@@ -19,6 +19,13 @@ struct MeshOptions {
   /// Cut the hull along each appendage root and share the root vertices (a watertight
   /// junction); false keeps the hull whole and drops the hull panels under the roots.
   bool conformingRoots = true;
+  /// Calls visit(name, value) for every field (each changes a result): the campaign key.
+  template <class Visit>
+  void forEachSetting(Visit&& visit) const {
+    visit("hull_axial", hullAxial), visit("hull_circumferential", hullCircumferential);
+    visit("wing_chordwise", wingChordwise), visit("wing_spanwise", wingSpanwise);
+    visit("conforming_roots", conformingRoots);
+  }
   /// Throws std::invalid_argument naming the field.
   void validate() const;
   /// Resolution that gives about `panels` panels in total for this vehicle.

@@ -28,15 +28,25 @@ namespace manta::cfd {
 /// levels halve the background cell (level n: Δ0 / 2ⁿ).
 struct FoamMeshSpec {
   std::string name;
-  double backgroundCell = 1.6;      ///< Δ0 / D
-  int hullLevel[2] = {4, 5};        ///< snappy surface level (min max) on the hull
-  int appendageLevel[2] = {5, 6};   ///< on sail, fins, ring wings
-  int featureLevel = 5;             ///< on feature edges (leading/trailing edges, tips)
-  int nearLevel = 2, wakeLevel = 2; ///< refinement boxes around and behind the body
-  int layers = 3;                   ///< prism layers (0: none)
-  double firstLayerYPlus = 50;      ///< first-cell height target for wall functions (turbulent)
-  double expansion = 1.25;          ///< layer growth ratio
-  long maxCells = 2000000;          ///< snappy's maxGlobalCells
+  double backgroundCell = 1.6;       ///< Δ0 / D
+  int hullLevel[2] = {4, 5};         ///< snappy surface level (min max) on the hull
+  int appendageLevel[2] = {5, 6};    ///< on sail, fins, ring wings
+  int featureLevel = 5;              ///< on feature edges (leading/trailing edges, tips)
+  int nearLevel = 2, wakeLevel = 2;  ///< refinement boxes around and behind the body
+  int layers = 3;                    ///< prism layers (0: none)
+  double firstLayerYPlus = 50;       ///< first-cell height target for wall functions (turbulent)
+  double expansion = 1.25;           ///< layer growth ratio
+  long maxCells = 2000000;           ///< snappy's maxGlobalCells
+  /// Calls visit(name, value) for every field (each changes the grid): the campaign key.
+  template <class Visit>
+  void forEachSetting(Visit&& visit) const {
+    visit("mesh", std::string_view(name)), visit("cell", backgroundCell);
+    visit("hull_min", hullLevel[0]), visit("hull_max", hullLevel[1]);
+    visit("appendage_min", appendageLevel[0]), visit("appendage_max", appendageLevel[1]);
+    visit("features", featureLevel), visit("near", nearLevel), visit("wake", wakeLevel);
+    visit("layers", layers), visit("y+", firstLayerYPlus), visit("expansion", expansion);
+    visit("max_cells", maxCells);
+  }
 };
 
 /// The presets: "coarse" (≤ 300 k cells for SUBOFF, this 2-core machine), "medium", "fine"
@@ -53,13 +63,23 @@ struct OpenFoamOptions {
   /// A run is converged when every load's oscillation (max − min) over the window is within
   /// this fraction of max(|mean|, 1e-3 of the load scale ½ρU²L² or ½ρU²L³).
   double forceBand = 0.05;
-  bool turbulent = true;              ///< k-ω SST with wall functions; false: laminar
-  double turbulenceIntensity = 0.005; ///< far-field I (k∞ = 1.5 (I U)²)
-  double viscosityRatio = 5;          ///< far-field ν_t / ν (ω∞ = k∞ / (ν ν_t/ν))
-  double designSpeed = 3.0;           ///< speed the first layer height is sized for [m/s]
+  bool turbulent = true;               ///< k-ω SST with wall functions; false: laminar
+  double turbulenceIntensity = 0.005;  ///< far-field I (k∞ = 1.5 (I U)²)
+  double viscosityRatio = 5;           ///< far-field ν_t / ν (ω∞ = k∞ / (ν ν_t/ν))
+  double designSpeed = 3.0;            ///< speed the first layer height is sized for [m/s]
   /// prepare: write the cases, run nothing; collect: read finished cases, run nothing.
   enum class Mode { Run, Prepare, Collect } mode = Mode::Run;
   void validate() const;
+  /// Calls visit(name, value) for every field that changes a result (the campaign key). Not
+  /// listed: the work folder, the mode and the MPI rank count, so that cases prepared here and
+  /// run on a cluster with another --np are collected into the same campaign.
+  template <class Visit>
+  void forEachSetting(Visit&& visit) const {
+    mesh.forEachSetting(visit);
+    visit("iterations", iterations), visit("window", window), visit("force_band", forceBand);
+    visit("turbulence", std::string_view(turbulent ? "kOmegaSST wall functions" : "laminar"));
+    visit("I", turbulenceIntensity), visit("nut/nu", viscosityRatio), visit("design_speed", designSpeed);
+  }
 };
 
 /// One force history from OpenFOAM's `forces` function object: total force and moment about
@@ -80,8 +100,8 @@ struct FoamConvergence {
   Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> band = Eigen::Matrix<double, 6, 1>::Zero();
   int iterations = 0, window = 0;
-  bool finite = true;     ///< false if any load is NaN or infinite (a diverged run)
-  bool converged = false; ///< every band within tolerance (see OpenFoamOptions::forceBand)
+  bool finite = true;      ///< false if any load is NaN or infinite (a diverged run)
+  bool converged = false;  ///< every band within tolerance (see OpenFoamOptions::forceBand)
 };
 FoamConvergence judgeFoamConvergence(const FoamForceHistory& h, int window, double tolerance, double forceScale,
                                      double momentScale);

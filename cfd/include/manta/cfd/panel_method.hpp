@@ -37,6 +37,7 @@
 #include <memory>
 
 #include "manta/cfd/mesh.hpp"
+#include "manta/common/enum_names.hpp"
 
 namespace manta::cfd {
 
@@ -53,6 +54,9 @@ enum class WakeModel {
   BodyAxis,   ///< straight aft along −x for every run (planar wake of linear theory; default)
   OnsetFlow,  ///< along each run's onset flow, through a low-rank update of the one LU
 };
+/// The names of the wake models in files and on the command line (--wake body|onset).
+inline constexpr EnumName<WakeModel> kWakeModelNames[] = {{WakeModel::BodyAxis, "body"},
+                                                          {WakeModel::OnsetFlow, "onset"}};
 
 /// The factorised boundary-element system of one (undeflected) geometry.
 class PanelSolver {

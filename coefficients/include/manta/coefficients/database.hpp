@@ -15,19 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "manta/coefficients/captive_run.hpp"
 #include "manta/coefficients/extraction.hpp"
 
 namespace manta::coefficients {
-
-/// A stored captive-test run: the condition and nondimensional loads of ForceRow plus the
-/// dimensional loads and diagnostics.
-struct StoredRun {
-  ForceRow row;
-  double loads[6] = {0, 0, 0, 0, 0, 0};  ///< X Y Z [N], K M N [N m]
-  int panels = 0;                        ///< solver size (panels or cells)
-  double wallTime = 0;                   ///< [s]
-  std::string notes;
-};
 
 class Database {
  public:
@@ -46,16 +37,16 @@ class Database {
                         const std::string& settings);
 
   /// The stored run of this condition in the campaign, if any.
-  std::optional<StoredRun> findRun(std::int64_t campaign, const ForceRow& condition) const;
+  std::optional<CaptiveRun> findRun(std::int64_t campaign, const CaptiveCondition& condition) const;
   /// Stores one run (one transaction). A condition already stored is left as it is.
-  void insertRun(std::int64_t campaign, const StoredRun& run);
+  void insertRun(std::int64_t campaign, const CaptiveRun& run);
   /// Records a run that failed (solver error, divergence) with its message and log tail. It is
   /// not a result: a later batch tries the condition again.
-  void recordFailure(std::int64_t campaign, const ForceRow& condition, const std::string& message);
+  void recordFailure(std::int64_t campaign, const CaptiveCondition& condition, const std::string& message);
   /// The failure messages recorded for a campaign, oldest first.
   std::vector<std::string> failures(std::int64_t campaign) const;
   /// All runs of a campaign, in the order they were stored.
-  std::vector<StoredRun> runs(std::int64_t campaign) const;
+  std::vector<CaptiveRun> runs(std::int64_t campaign) const;
 
   /// Stores a fitted set with its provenance: the model forms and the ids of the runs used.
   std::int64_t insertFit(std::int64_t campaign, const std::vector<FittedCoefficient>& coefficients,

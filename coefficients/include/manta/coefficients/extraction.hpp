@@ -1,5 +1,5 @@
-// From captive-test forces to coefficients: the force table (one row per run, any source:
-// the panel solver, OpenFOAM, a towing tank) and the seed's extraction rules
+// From captive-test forces to coefficients: the captive table (captive_run.hpp; one run per
+// row, any source: the panel solver, OpenFOAM, a towing tank) and the seed's extraction rules
 // (shared/seed/method.md), each a Ceres fit (fit.hpp) with standard errors.
 //
 // Model forms, in the prime system of the table (forces / ½ρU²L², moments / ½ρU²L³):
@@ -20,33 +20,11 @@
 #include <string>
 #include <vector>
 
+#include "manta/coefficients/captive_run.hpp"
 #include "manta/coefficients/coefficient_set.hpp"
 #include "manta/coefficients/fit.hpp"
 
 namespace manta::coefficients {
-
-/// One captive-test run in nondimensional form.
-struct ForceRow {
-  std::string test;                 ///< straight | drift | incidence | arm_yaw | arm_pitch | rudder | stern_planes
-  double speed = 0;                 ///< [m/s]
-  double drift = 0, incidence = 0;  ///< [rad]
-  double armRadius = 0;             ///< [m], 0 = none
-  double rudder = 0, sternPlanes = 0, bowPlanes = 0;  ///< [rad]
-  double prime[6] = {0, 0, 0, 0, 0, 0};               ///< X′ Y′ Z′ K′ M′ N′
-};
-
-struct ForceTable {
-  std::string source;  ///< file or solver name, for messages and provenance
-  std::vector<ForceRow> rows;
-};
-
-/// Reads a captive-test CSV (the columns of manta's captive.csv: test, speed_m_s, drift_deg,
-/// incidence_deg, arm_radius_m, rudder_deg, stern_planes_deg, bow_planes_deg, Xp … Np; other
-/// columns ignored). A condition repeated with identical loads (a batch run twice into one file)
-/// counts once; repeated with other loads it is an error.
-/// Throws InputError naming the file, the line or column and the fault (missing column, not a
-/// number, NaN, unknown test).
-ForceTable readForceTable(const std::filesystem::path& csv);
 
 /// One fitted coefficient with its statistics.
 struct FittedCoefficient {
@@ -71,7 +49,7 @@ struct ExtractionOptions {
 
 /// Fits every coefficient the table has data for (a test absent from the table is skipped).
 /// Throws InputError (file = table source) when a test has too few points for its model.
-std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, const ExtractionOptions& options);
+std::vector<FittedCoefficient> extractCoefficients(const CaptiveTable& table, const ExtractionOptions& options);
 
 /// Joint fit of one equation ('Y', 'N', 'Z' or 'M') across every test that excites it: for Y and
 /// N the linear and odd-quadratic terms in v′, r′ and δr over the straight, drift, yaw-arm and
@@ -79,7 +57,7 @@ std::vector<FittedCoefficient> extractCoefficients(const ForceTable& table, cons
 /// solved as one problem with Ceres' sparse normal Cholesky (SuiteSparse CHOLMOD). Runs that
 /// combine motions (drift with rudder, say) enter with all their regressors, which the
 /// test-by-test fits cannot use.
-std::vector<FittedCoefficient> jointFit(const ForceTable& table, char equation, const ExtractionOptions& options);
+std::vector<FittedCoefficient> jointFit(const CaptiveTable& table, char equation, const ExtractionOptions& options);
 
 }  // namespace manta::coefficients
 

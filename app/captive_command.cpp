@@ -1,0 +1,205 @@
+// captive: a virtual captive-test matrix on the embedded panel solver or OpenFOAM, with the
+// coefficient database (runs stored as they finish, finished runs reused), the added masses and,
+// on request, the fits.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "manta/cfd/openfoam.hpp"
+#include "manta/cfd/vehicle_file.hpp"
+#include "manta/coefficients/database.hpp"
+#include "manta/pipeline/assemble.hpp"
+#include "manta/pipeline/campaign.hpp"
+
+namespace manta::app {
+
+namespace co = manta::coefficients;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Args {
+  std::string file, out, db, matrix, reference;
+  int panels = 0;
+  std::string deflection = "linearised", wake = "body";
+  std::vector<std::string> without;
+  bool fit = false;
+  std::string solver = "panel", foamMesh = "coarse", work;
+  int np = 1, iterations = 800, stlPanels = 16000;
+  bool prepare = false, collect = false, laminar = false;
+};
+
+// Whether an executable is on PATH (searched directly, no shell).
+bool onPath(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  for (std::string d; std::getline(dirs, d, ':');)
+    if (!d.empty() && ::access((fs::path(d) / program).c_str(), X_OK) == 0) return true;
+  return false;
+}
+
+std::string addedMassJson(const Eigen::Matrix<double, 6, 6>& M, const Eigen::Matrix<double, 6, 6>& P,
+                          const cfd::CaptiveReference& ref, int panels) {
+  const char* dof[6] = {"u", "v", "w", "p", "q", "r"};
+  nlohmann::json j;
+  j["rho_kg_m3"] = ref.rho;
+  j["length_m"] = ref.length;
+  j["origin_aft_of_nose_m"] = ref.originAftOfNose;
+  j["panels"] = panels;
+  j["note"] =
+      "m_ij about the origin in body axes; prime = m_ij / (rho/2 L^(3+[i>=3]+[j>=3])); "
+      "force coefficient X_i' of acceleration j' is -prime(i, j)";
+  for (int i = 0; i < 6; ++i)
+    for (int k = 0; k < 6; ++k) {
+      j["SI"][dof[i]][dof[k]] = M(i, k);
+      j["prime"][dof[i]][dof[k]] = P(i, k);
+    }
+  return j.dump(2) + "\n";
+}
+
+int runCaptive(const Args& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const cfd::VehicleFile vf = cfd::readVehicleFile(a.file);
+  pipeline::requireUndeflected(a.file, vf);
+  cfd::PanelCaptiveOptions opt;
+  opt.mesh = a.panels > 0 ? cfd::MeshOptions::forPanelCount(vf.vehicle, a.panels) : vf.mesh;
+  opt.deflection = *enumFromName(cfd::kDeflectionModelNames, a.deflection);
+  opt.wake = *enumFromName(cfd::kWakeModelNames, a.wake);
+  cfd::switchOffCorrections(opt, a.without);
+  const bool foam = a.solver == "openfoam";
+  if (!foam && (a.prepare || a.collect))
+    throw std::invalid_argument("--prepare-only and --collect need --solver openfoam");
+  if (a.prepare && a.collect) throw std::invalid_argument("--prepare-only and --collect exclude each other");
+  cfd::OpenFoamOptions fo;
+  if (foam) {
+    fo.mesh = cfd::foamMeshPreset(a.foamMesh);
+    fo.processes = a.np;
+    fo.iterations = a.iterations;
+    fo.window = std::min(fo.window, std::max(2, a.iterations / 4));
+    fo.turbulent = !a.laminar;
+    fo.workDir = !a.work.empty()  ? fs::path(a.work)
+                 : !a.out.empty() ? fs::path(a.out) / "openfoam"
+                                  : fs::path("openfoam") / fs::path(a.file).stem();
+    fo.mode = a.prepare   ? cfd::OpenFoamOptions::Mode::Prepare
+              : a.collect ? cfd::OpenFoamOptions::Mode::Collect
+                          : cfd::OpenFoamOptions::Mode::Run;
+    if (!a.prepare && !onPath("simpleFoam"))
+      throw std::runtime_error(
+          "--solver openfoam: simpleFoam not found (install Debian's openfoam package: bash scripts/setup.sh)");
+  }
+  const cfd::MeshOptions stlMesh = cfd::MeshOptions::forPanelCount(vf.vehicle, a.stlPanels);
+  auto solver = foam ? cfd::makeOpenFoamCaptiveSolver(vf.vehicle, stlMesh, fo, vf.reference)
+                     : cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
+  // Default: the embedded matrix (the seed's plus slow arms) for the panel solver, the seed's
+  // Table 2 for OpenFOAM (each arm run is a RANS case); data/matrices/seed.toml is the seed's.
+  const auto matrix = !a.matrix.empty() ? cfd::readCaptiveMatrix(a.matrix)
+                      : foam            ? cfd::seedMatrix()
+                                        : cfd::embeddedMatrix(vf.reference.length);
+  std::cout << fmt::format("{}: {} captive tests ({} solver), L = {} m, origin {} m aft of the nose\n", vf.vehicle.name,
+                           matrix.size(), solver->name(), vf.reference.length, vf.reference.originAftOfNose);
+  if (foam) cfd::writeFoamCampaignScripts(fo, matrix);
+  std::unique_ptr<co::Database> db;
+  cfd::CaptiveStore store;
+  if (!a.db.empty()) {
+    db = std::make_unique<co::Database>(a.db);
+    store = {db.get(), foam ? pipeline::foamCampaign(*db, a.file, vf, fo, a.stlPanels)
+                            : pipeline::panelCampaign(*db, a.file, vf, opt)};
+  }
+  const auto batch = cfd::runMatrix(*solver, matrix, a.out.empty() ? fs::path() : fs::path(a.out) / "captive.csv",
+                                    store, consoleMessages());
+  const auto& results = batch.runs;
+  if (db)
+    std::cout << fmt::format("database {}: campaign {}, {} runs served from the database, {} computed\n", a.db,
+                             store.campaign, batch.served, batch.computed);
+  if (a.prepare) {
+    std::cout << fmt::format("{} cases prepared in {} (bash {}/Allrun NP runs them all; see its README)\n",
+                             batch.pending(), fo.workDir.string(), fo.workDir.string());
+    return 0;
+  }
+  if (batch.pending() > 0)
+    std::cout << fmt::format("{} runs not finished yet (no result in {}); collect again when they are\n",
+                             batch.pending(), fo.workDir.string());
+  for (const auto& f : batch.failures)
+    if (!f.pending) std::cerr << "manta: run failed: " << f.what() << "\n";
+  std::cout << co::captiveCsvHeader();
+  for (const auto& r : results) std::cout << co::captiveCsvRow(r);
+  if (!results.empty() && !results.front().notes.empty()) std::cout << "note: " << results.front().notes << "\n";
+  if (const auto M = solver->addedMass()) {
+    const auto P = cfd::addedMassPrime(*M, vf.reference.rho, vf.reference.length);
+    std::cout << fmt::format(
+        "added mass (prime, L = {} m): Xudot' = {:.6f}, Yvdot' = {:.6f}, Zwdot' = {:.6f}, Kpdot' = {:.3e}, "
+        "Mqdot' = {:.6f}, Nrdot' = {:.6f}, Yrdot' = {:.6f}, Nvdot' = {:.6f}, Zqdot' = {:.6f}, Mwdot' = {:.6f}\n",
+        vf.reference.length, -P(0, 0), -P(1, 1), -P(2, 2), -P(3, 3), -P(4, 4), -P(5, 5), -P(1, 5), -P(5, 1), -P(2, 4),
+        -P(4, 2));
+    if (!a.out.empty())
+      co::writeFileAtomic(fs::path(a.out) / "added_mass.json",
+                          addedMassJson(*M, P, vf.reference, results.empty() ? 0 : results.front().panels));
+  }
+  if (a.fit) {
+    co::ExtractionOptions eo;
+    eo.length = vf.reference.length;
+    const auto fitted = co::extractCoefficients(batch.table(a.file), eo);
+    std::cout << fmt::format("fits by Ceres on L = {} m, origin {} m aft of the nose:\n", vf.reference.length,
+                             vf.reference.originAftOfNose);
+    std::cout << pipeline::fitsTable(fitted, a.reference, vf.reference.length);
+    if (!a.out.empty())
+      co::writeFileAtomic(fs::path(a.out) / "coefficients.json",
+                          pipeline::fitsJson(fitted, a.file, vf.reference.length));
+    if (db) {
+      const auto id = db->insertFit(store.campaign, fitted, "seed extraction rules (coefficients/extraction.hpp)");
+      std::cout << fmt::format("fit {} stored in {} (campaign {}, {} runs)\n", id, a.db, store.campaign,
+                               results.size());
+    }
+  }
+  std::cout << fmt::format("{} runs in {:.2f} s wall\n", results.size(),
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  if (batch.failed() > 0) {
+    std::cerr << fmt::format("manta: {} of {} runs failed (recorded in the database with their log tails)\n",
+                             batch.failed(), matrix.size());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void addCaptiveCommand(CLI::App& app, Commands& commands) {
+  auto a = std::make_shared<Args>();
+  auto* cap = app.add_subcommand("captive", "virtual captive tests (seed matrix): embedded panel solver or OpenFOAM");
+  cap->add_option("VEHICLE", a->file, "vehicle TOML file")->required()->check(CLI::ExistingFile);
+  cap->add_option("--panels", a->panels, "target panel count (default: the file's [mesh])");
+  cap->add_option("--out", a->out, "folder for captive.csv (rows written as they finish) and added_mass.json");
+  cap->add_option("--deflection", a->deflection,
+                  "control deflections: linearised (turned normals, one matrix) or geometry (re-meshed)")
+      ->check(CLI::IsMember(enumNames(cfd::kDeflectionModelNames)));
+  cap->add_option("--wake", a->wake,
+                  "trailing-edge wakes: body (straight aft, planar; default) or onset (along each run's onset flow)")
+      ->check(CLI::IsMember(enumNames(cfd::kWakeModelNames)));
+  cap->add_option("--db", a->db, "coefficient database (SQLite): runs stored as they finish, finished runs reused");
+  addWithout(cap, a->without);
+  cap->add_option("--matrix", a->matrix, "test matrix (TOML, [[run]] tables; default: the seed's Table 2)")
+      ->check(CLI::ExistingFile);
+  cap->add_flag("--fit", a->fit, "fit the coefficients (Ceres) and store the fit in the database");
+  cap->add_option("--reference", a->reference, "coefficient set to compare the fit with")->check(CLI::ExistingFile);
+  cap->add_option("--solver", a->solver, "panel (embedded, default) or openfoam (RANS, simpleFoam k-omega SST)")
+      ->check(CLI::IsMember({"panel", "openfoam"}));
+  cap->add_option("--mesh", a->foamMesh, "openfoam mesh preset: coarse (<= 300 k cells), medium, fine (cluster)")
+      ->check(CLI::IsMember({"coarse", "medium", "fine"}));
+  cap->add_option("--np", a->np, "openfoam: MPI ranks per case")->check(CLI::PositiveNumber);
+  cap->add_option("--iterations", a->iterations, "openfoam: SIMPLE iterations per run")->check(CLI::Range(10, 1000000));
+  cap->add_option("--stl-panels", a->stlPanels, "openfoam: panels of the vehicle STL given to snappyHexMesh");
+  cap->add_option("--work", a->work, "openfoam: campaign folder for the cases (default: <out>/openfoam)");
+  cap->add_flag("--laminar", a->laminar, "openfoam: laminar flow (no turbulence model)");
+  cap->add_flag("--prepare-only", a->prepare, "openfoam: write the cases and their Allrun scripts, run nothing");
+  cap->add_flag("--collect", a->collect, "openfoam: read the forces of finished cases into the database, run nothing");
+  commands.push_back({cap, [a] { return runCaptive(*a); }});
+}
+
+}  // namespace manta::app

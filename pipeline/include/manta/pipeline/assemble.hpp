@@ -1,0 +1,36 @@
+// From fits to a simulator-ready coefficient set, and the fitted coefficients as a table for
+// people and as JSON for programs.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "manta/cfd/captive.hpp"
+#include "manta/cfd/vehicle_file.hpp"
+#include "manta/coefficients/coefficient_set.hpp"
+#include "manta/coefficients/extraction.hpp"
+
+namespace manta::pipeline {
+
+/// The simulator-ready set of a vehicle on the embedded solver: the vehicle file's base set
+/// (mass properties, propulsion, control limits) on the file's reference, with the fitted
+/// coefficients, the solver's added masses, K′p from its steady-roll runs (p′ = ±0.05, centred)
+/// and the hull's cross-flow strips by the captive solver's own method — no hydrodynamic
+/// coefficient from the base set. Throws InputError when the file has no base set.
+coefficients::CoefficientSet embeddedCoefficientSet(const std::filesystem::path& vehicleFile,
+                                                    const cfd::VehicleFile& vehicle,
+                                                    const std::vector<coefficients::FittedCoefficient>& fitted,
+                                                    cfd::CaptiveSolver& solver, int panels,
+                                                    const cfd::PanelCaptiveOptions& options);
+
+/// The fitted coefficients as a table (value, standard error, R², points, range; next to a
+/// reference set converted to `length` when `referenceSet` is not empty).
+std::string fitsTable(const std::vector<coefficients::FittedCoefficient>& fitted,
+                      const std::filesystem::path& referenceSet, double length);
+/// The fitted coefficients as JSON: {"source", "length_m", "coefficients": [{name, value,
+/// stderr, r_squared, points, range, model}]}.
+std::string fitsJson(const std::vector<coefficients::FittedCoefficient>& fitted, const std::string& source,
+                     double length);
+
+}  // namespace manta::pipeline

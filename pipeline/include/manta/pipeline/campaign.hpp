@@ -1,0 +1,41 @@
+// Campaigns: which stored runs a computation may reuse. A campaign is a vehicle file's text
+// (geometry, reference) and the solver with every setting that changes a result, the key built
+// from the option structs themselves (their forEachSetting), so a database never serves runs
+// that were made with other settings.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "manta/cfd/captive.hpp"
+#include "manta/cfd/openfoam.hpp"
+#include "manta/cfd/vehicle_file.hpp"
+#include "manta/coefficients/database.hpp"
+
+namespace manta::pipeline {
+
+/// The settings key of the embedded solver: "panel; name=value …" over every setting of the
+/// options (mesh included) and the reference.
+std::string campaignSettings(const cfd::PanelCaptiveOptions& options, const cfd::CaptiveReference& reference);
+/// The settings key of the OpenFOAM back end (its grid preset, solver settings, the STL's panel
+/// count and the reference).
+std::string campaignSettings(const cfd::OpenFoamOptions& options, int stlPanels,
+                             const cfd::CaptiveReference& reference);
+
+/// Fingerprint of a vehicle file's text (geometry and reference), which identifies a campaign.
+std::string vehicleFingerprint(const std::filesystem::path& vehicleFile);
+
+/// The campaign of a panel-solver (or OpenFOAM) batch of a vehicle file in the database.
+std::int64_t panelCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
+                           const cfd::VehicleFile& vehicle, const cfd::PanelCaptiveOptions& options);
+std::int64_t foamCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
+                          const cfd::VehicleFile& vehicle, const cfd::OpenFoamOptions& options, int stlPanels);
+
+/// Captive runs set every control deflection themselves (the test matrix's rudder_deg,
+/// stern_planes_deg, bow_planes_deg, which may be combined with drift or incidence); a deflection
+/// written in the vehicle file's [controls] would be silently replaced, so it is refused
+/// (InputError naming the file and the key).
+void requireUndeflected(const std::filesystem::path& vehicleFile, const cfd::VehicleFile& vehicle);
+
+}  // namespace manta::pipeline

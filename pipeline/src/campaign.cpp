@@ -1,0 +1,79 @@
+#include "manta/pipeline/campaign.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <iterator>
+#include <string_view>
+
+namespace manta::pipeline {
+
+namespace {
+// "name=value" for each setting an options struct lists, space-separated; doubles in their
+// shortest round-trip form, so two keys are equal exactly when the settings are.
+struct KeyWriter {
+  std::string key;
+  void operator()(std::string_view name, bool v) { add(name, v ? "true" : "false"); }
+  void operator()(std::string_view name, std::string_view v) { add(name, std::string(v)); }
+  void operator()(std::string_view name, int v) { add(name, fmt::format("{}", v)); }
+  void operator()(std::string_view name, long v) { add(name, fmt::format("{}", v)); }
+  void operator()(std::string_view name, double v) { add(name, fmt::format("{}", v)); }
+  void add(std::string_view name, const std::string& value) {
+    key += (key.empty() || key.back() == ' ' ? "" : " ") + std::string(name) + "=" + value;
+  }
+};
+}  // namespace
+
+std::string campaignSettings(const cfd::PanelCaptiveOptions& options, const cfd::CaptiveReference& reference) {
+  KeyWriter w;
+  w.key = "panel; ";
+  options.forEachSetting(w);
+  w.key += "; ";
+  reference.forEachSetting(w);
+  return w.key;
+}
+
+std::string campaignSettings(const cfd::OpenFoamOptions& options, int stlPanels,
+                             const cfd::CaptiveReference& reference) {
+  KeyWriter w;
+  w.key = "openfoam v1912; ";
+  options.forEachSetting(w);
+  w(std::string_view("stl_panels"), stlPanels);
+  w.key += "; ";
+  reference.forEachSetting(w);
+  return w.key;
+}
+
+std::string vehicleFingerprint(const std::filesystem::path& vehicleFile) {
+  std::ifstream in(vehicleFile);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return coefficients::fingerprint(text);
+}
+
+std::int64_t panelCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
+                           const cfd::VehicleFile& vf, const cfd::PanelCaptiveOptions& options) {
+  return db.campaign(vf.vehicle.name, vehicleFingerprint(vehicleFile), "panel",
+                     campaignSettings(options, vf.reference));
+}
+
+std::int64_t foamCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
+                          const cfd::VehicleFile& vf, const cfd::OpenFoamOptions& options, int stlPanels) {
+  return db.campaign(vf.vehicle.name, vehicleFingerprint(vehicleFile), "openfoam",
+                     campaignSettings(options, stlPanels, vf.reference));
+}
+
+void requireUndeflected(const std::filesystem::path& file, const cfd::VehicleFile& vf) {
+  for (const auto& w : vf.vehicle.wings) {
+    if (w.deflection == 0) continue;
+    const char* key = w.control == cfd::ControlKind::Rudder        ? "controls.rudder_deg"
+                      : w.control == cfd::ControlKind::SternPlanes ? "controls.stern_planes_deg"
+                                                                   : "controls.bow_planes_deg";
+    throw coefficients::InputError(
+        file.string(), key,
+        "captive tests set the deflections themselves: leave [controls] at 0 and give deflections in the test "
+        "matrix (--matrix, keys rudder_deg / stern_planes_deg / bow_planes_deg, combinable with drift_deg or "
+        "incidence_deg)");
+  }
+}
+
+}  // namespace manta::pipeline

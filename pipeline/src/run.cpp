@@ -1,0 +1,86 @@
+#include "manta/pipeline/run.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "manta/cfd/vehicle_file.hpp"
+#include "manta/coefficients/database.hpp"
+#include "manta/pipeline/assemble.hpp"
+#include "manta/pipeline/campaign.hpp"
+#include "manta/pipeline/maneuver_case.hpp"
+
+namespace manta::pipeline {
+
+namespace co = manta::coefficients;
+namespace fs = std::filesystem;
+
+void RunOptions::validate() const {
+  if (vehicleFile.empty()) throw std::invalid_argument("run: vehicleFile is empty");
+  if (panels < 0) throw std::invalid_argument("run: panels must not be negative");
+  captive.validate();
+}
+
+RunSummary run(const RunOptions& o) {
+  o.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto& say = o.messages;
+  auto info = [&](const std::string& text) { notify(say, MessageLevel::Info, text); };
+  const cfd::VehicleFile vf = cfd::readVehicleFile(o.vehicleFile);
+  requireUndeflected(o.vehicleFile, vf);
+  if (vf.simulation.baseSet.empty())
+    throw co::InputError(o.vehicleFile.string(), "simulation.base_set",
+                         "manta run needs a base coefficient set for the mass properties, propulsion and control "
+                         "limits");
+  RunSummary s;
+  s.outDir = o.outDir.empty() ? fs::path("out") / o.vehicleFile.stem() : o.outDir;
+  fs::create_directories(s.outDir);
+  s.database = o.database.empty() ? s.outDir / "manta.db" : o.database;
+  s.captiveCsv = s.outDir / "captive.csv";
+  s.fitsJson = s.outDir / "coefficients.json";
+  s.setFile = s.outDir / "set.json";
+  // 1. Captive tests (panel method), through the database.
+  cfd::PanelCaptiveOptions opt = o.captive;
+  if (o.panels > 0) opt.mesh = cfd::MeshOptions::forPanelCount(vf.vehicle, o.panels);
+  auto solver = cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
+  co::Database db(s.database);
+  const cfd::CaptiveStore store{&db, panelCampaign(db, o.vehicleFile, vf, opt)};
+  info(fmt::format("[1/4] {}: captive tests (seed matrix + slow arms), embedded panel solver, L = {} m, origin {} m\n",
+                   vf.vehicle.name, vf.reference.length, vf.reference.originAftOfNose));
+  s.batch = cfd::runMatrix(*solver, cfd::embeddedMatrix(vf.reference.length), s.captiveCsv, store, say);
+  const int panels = s.batch.runs.empty() ? 0 : s.batch.runs.front().panels;
+  info(fmt::format("      {} runs ({} from {}), {} panels\n", s.batch.runs.size(), s.batch.served, s.database.string(),
+                   panels));
+  // 2. Fits.
+  info("[2/4] coefficient fits (Ceres, standard errors):\n");
+  co::ExtractionOptions eo;
+  eo.length = vf.reference.length;
+  s.fitted = co::extractCoefficients(s.batch.table(o.vehicleFile.string()), eo);
+  info(fitsTable(s.fitted, vf.simulation.referenceSet, vf.reference.length));
+  co::writeFileAtomic(s.fitsJson, fitsJson(s.fitted, o.vehicleFile.string(), vf.reference.length));
+  db.insertFit(store.campaign, s.fitted, "manta run: seed extraction rules");
+  // 3. The coefficient set: the base set on this reference, with the fits and added masses.
+  s.set = embeddedCoefficientSet(o.vehicleFile, vf, s.fitted, *solver, panels, opt);
+  co::writeCoefficientSet(s.set, s.setFile);
+  info(fmt::format("[3/4] coefficient set {} (mass properties, propulsion, controls from {})\n", s.setFile.string(),
+                   vf.simulation.baseSet.string()));
+  // 4. Stability and the turning circle.
+  info("[4/4] stability indices and turning circle\n");
+  Case c;
+  c.coefficientSet = s.setFile;
+  c.options.speed = vf.simulation.speed > 0 ? vf.simulation.speed : s.set.reference.speed;
+  c.options.duration = vf.simulation.duration;
+  c.outDir = s.outDir;
+  c.type = ManeuverType::Stability;
+  s.maneuversOk = runCase(c, say);
+  c.type = ManeuverType::Turn;
+  c.rudderDeg = vf.simulation.rudderDeg;
+  s.maneuversOk = runCase(c, say) && s.maneuversOk;
+  s.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  info(fmt::format("manta run: {:.1f} s wall; outputs in {}\n", s.wallTime, s.outDir.string()));
+  return s;
+}
+
+}  // namespace manta::pipeline
