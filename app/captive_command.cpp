@@ -139,8 +139,8 @@ int runCaptive(const Args& a) {
         vf.reference.length, -P(0, 0), -P(1, 1), -P(2, 2), -P(3, 3), -P(4, 4), -P(5, 5), -P(1, 5), -P(5, 1), -P(2, 4),
         -P(4, 2));
     if (!a.out.empty())
-      co::writeFileAtomic(fs::path(a.out) / "added_mass.json",
-                          addedMassJson(*M, P, vf.reference, results.empty() ? 0 : results.front().panels));
+      manta::writeFileAtomic(fs::path(a.out) / "added_mass.json",
+                             addedMassJson(*M, P, vf.reference, results.empty() ? 0 : results.front().panels));
   }
   if (a.fit) {
     co::ExtractionOptions eo;
@@ -150,8 +150,8 @@ int runCaptive(const Args& a) {
                              vf.reference.originAftOfNose);
     std::cout << pipeline::fitsTable(fitted, a.reference, vf.reference.length);
     if (!a.out.empty())
-      co::writeFileAtomic(fs::path(a.out) / "coefficients.json",
-                          pipeline::fitsJson(fitted, a.file, vf.reference.length));
+      manta::writeFileAtomic(fs::path(a.out) / "coefficients.json",
+                             pipeline::fitsJson(fitted, a.file, vf.reference.length));
     if (db) {
       const auto id = db->insertFit(store.campaign, fitted, "seed extraction rules (coefficients/extraction.hpp)");
       std::cout << fmt::format("fit {} stored in {} (campaign {}, {} runs)\n", id, a.db, store.campaign,

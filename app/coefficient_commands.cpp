@@ -108,7 +108,7 @@ void addFit(CLI::App& app, Commands& commands) {
                                                  table.runs.size(), a->length, a->robust ? "Huber" : "squared");
                         std::cout << pipeline::fitsTable(fitted, a->reference, a->length);
                         if (!a->json.empty())
-                          co::writeFileAtomic(a->json, pipeline::fitsJson(fitted, a->csv, a->length));
+                          manta::writeFileAtomic(a->json, pipeline::fitsJson(fitted, a->csv, a->length));
                         if (a->joint) {
                           std::vector<co::FittedCoefficient> joint;
                           for (char e : {'Y', 'N', 'Z', 'M'}) {
@@ -152,9 +152,9 @@ void addCoefficients(CLI::App& app, Commands& commands) {
          const auto campaign = pipeline::panelCampaign(db, a->vehicle, vf, opt);
          const co::CaptiveTable table{a->db, db.runs(campaign)};
          if (table.runs.empty())
-           throw co::InputError(a->db, "runs",
-                                "no runs of " + a->vehicle + " with these solver settings (--panels " +
-                                    std::to_string(a->panels) + "); run manta captive --db or manta run first");
+           throw manta::InputError(a->db, "runs",
+                                   "no runs of " + a->vehicle + " with these solver settings (--panels " +
+                                       std::to_string(a->panels) + "); run manta captive --db or manta run first");
          co::ExtractionOptions eo;
          eo.length = vf.reference.length;
          const auto fitted = co::extractCoefficients(table, eo);

@@ -41,11 +41,11 @@ int runGeometry(const std::string& file, int panels, const std::string& stl, boo
     std::string csv = "s_aft_of_nose_m,ds_m,h_m,b_m\n";
     for (std::size_t i = 0; i < sec.s.size(); ++i)
       csv += fmt::format("{:.6f},{:.6f},{:.6f},{:.6f}\n", sec.s[i], sec.ds[i], sec.h[i], sec.b[i]);
-    coefficients::writeFileAtomic(sections, csv);
+    manta::writeFileAtomic(sections, csv);
     std::cout << "  wrote " << sections << "\n";
   }
   if (!svg.empty()) {
-    coefficients::writeFileAtomic(svg, cfd::threeViewSvg(mesh, vf.vehicle.name));
+    manta::writeFileAtomic(svg, cfd::threeViewSvg(mesh, vf.vehicle.name));
     std::cout << "  wrote " << svg << "\n";
   }
   if (!json.empty()) {
@@ -55,7 +55,7 @@ int runGeometry(const std::string& file, int panels, const std::string& stl, boo
         "  \"centre_of_buoyancy_m\": [{:.9f}, {:.9f}, {:.9f}],\n  \"wetted_area_m2\": {:.9f}\n}}\n",
         vf.vehicle.name, mesh.panels.size(), q.maxClosureError, hull.volume, hull.lcbAftOfNose, hull.wettedArea,
         h.volume, h.centreOfBuoyancy.x(), h.centreOfBuoyancy.y(), h.centreOfBuoyancy.z(), h.wettedArea);
-    coefficients::writeFileAtomic(json, text);
+    manta::writeFileAtomic(json, text);
     std::cout << "  wrote " << json << "\n";
   }
   return 0;

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   try {
     for (const auto& c : commands)
       if (*c.sub) return c.run();
-  } catch (const manta::coefficients::InputError& e) {
+  } catch (const manta::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {

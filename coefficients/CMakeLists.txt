@@ -7,7 +7,7 @@ add_library(manta_coefficients
   src/extraction.cpp
   src/database.cpp)
 target_include_directories(manta_coefficients PUBLIC include)
-# toml++ is public: toml_table.hpp (strict TOML input) is used by cfd and the CLI.
-# Eigen is public (fit.hpp); Ceres (with SuiteSparse) is an implementation detail of the fits.
-target_link_libraries(manta_coefficients PUBLIC manta_common PkgConfig::TOMLPP Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json fmt::fmt
-  Ceres::ceres PkgConfig::SQLITE3)
+# Eigen is public (fit.hpp, captive_run.hpp); Ceres (with SuiteSparse) is an implementation detail
+# of the fits, SQLite of the database.
+target_link_libraries(manta_coefficients PUBLIC manta_common Eigen3::Eigen PRIVATE fmt::fmt Ceres::ceres
+  PkgConfig::SQLITE3)

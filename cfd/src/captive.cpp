@@ -354,7 +354,7 @@ CaptiveBatch runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition
   if (store.database && !csv.empty()) {
     std::string text = coefficients::captiveCsvHeader();
     for (const auto& r : batch.runs) text += coefficients::captiveCsvRow(r);
-    coefficients::writeFileAtomic(csv, text);
+    manta::writeFileAtomic(csv, text);
   }
   batch.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return batch;

@@ -33,7 +33,7 @@ namespace {
 // Writes text to a file atomically (a crash never leaves half a dictionary behind).
 void writeText(const fs::path& file, const std::string& text) {
   fs::create_directories(file.parent_path());
-  coefficients::writeFileAtomic(file, text);
+  manta::writeFileAtomic(file, text);
 }
 
 std::string header(const std::string& cls, const std::string& object, const std::string& location = "") {

@@ -3,16 +3,16 @@
 #include <cmath>
 #include <set>
 
-#include "manta/coefficients/toml_table.hpp"
+#include "manta/common/toml_table.hpp"
 #include "manta/common/units.hpp"
 
 namespace manta::cfd {
 
-using manta::coefficients::InputError;
+using manta::InputError;
 
 namespace {
 
-using Table = manta::coefficients::TomlTable;
+using Table = manta::TomlTable;
 
 ControlKind controlFromString(const Table& t, const std::string& s) {
   if (s == "none") return ControlKind::None;
@@ -26,7 +26,7 @@ ControlKind controlFromString(const Table& t, const std::string& s) {
 
 VehicleFile readVehicleFile(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const toml::table doc = manta::coefficients::parseTomlFile(path);
+  const toml::table doc = manta::parseTomlFile(path);
   Table top(&doc, file, "");
   top.allowOnly({"vehicle", "hull", "appendage", "controls", "mesh", "reference", "simulation"});
   VehicleFile out;
@@ -172,7 +172,7 @@ VehicleFile readVehicleFile(const std::filesystem::path& path) {
 
 std::vector<CaptiveCondition> readCaptiveMatrix(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const toml::table doc = manta::coefficients::parseTomlFile(path);
+  const toml::table doc = manta::parseTomlFile(path);
   Table top(&doc, file, "");
   top.allowOnly({"run"});
   const toml::array* runs = doc.contains("run") ? doc["run"].as_array() : nullptr;

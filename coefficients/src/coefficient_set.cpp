@@ -9,14 +9,13 @@
 #include <sstream>
 
 #include "manta/coefficients/terms.hpp"
+#include "manta/common/files.hpp"
+#include "manta/common/json_table.hpp"
 #include "manta/common/units.hpp"
 
 namespace manta::coefficients {
 
 using nlohmann::json;
-
-InputError::InputError(std::string file, std::string key, const std::string& reason)
-    : std::runtime_error(file + ": " + key + ": " + reason), file_(std::move(file)), key_(std::move(key)) {}
 
 std::string toString(PropulsionModel m) { return m == PropulsionModel::CommandSpeed ? "command_speed" : "nps_epsilon"; }
 
@@ -41,76 +40,7 @@ double CoefficientSet::massPrime() const { return mass.mass / (0.5 * reference.r
 
 namespace {
 
-// Walks a JSON object, checking that every key is known and every number finite.
-class Reader {
- public:
-  Reader(const json& j, std::string file, std::string path) : j_(j), file_(std::move(file)), path_(std::move(path)) {
-    if (!j_.is_object()) fail("", "must be an object");
-  }
-
-  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
-    throw InputError(file_, join(key), reason);
-  }
-
-  std::string join(const std::string& key) const {
-    if (key.empty()) return path_.empty() ? "(top level)" : path_;
-    return path_.empty() ? key : path_ + "." + key;
-  }
-
-  bool has(const std::string& key) const { return j_.contains(key) && !j_.at(key).is_null(); }
-
-  void allowOnly(std::initializer_list<const char*> keys) const {
-    std::set<std::string> ok(keys.begin(), keys.end());
-    for (auto it = j_.begin(); it != j_.end(); ++it)
-      if (!ok.count(it.key())) fail(it.key(), "unknown key");
-  }
-
-  double number(const std::string& key) const {
-    if (!j_.contains(key)) fail(key, "missing (required)");
-    return toNumber(j_.at(key), key);
-  }
-  double number(const std::string& key, double fallback) const {
-    return has(key) ? toNumber(j_.at(key), key) : fallback;
-  }
-  std::optional<double> optNumber(const std::string& key) const {
-    if (!has(key)) return std::nullopt;
-    return toNumber(j_.at(key), key);
-  }
-  double toNumber(const json& v, const std::string& key) const {
-    if (v.is_string()) {
-      // JSON has no NaN/Inf literals; people write them as strings.
-      fail(key, "expected a finite number, got the string \"" + v.get<std::string>() + "\"");
-    }
-    if (!v.is_number()) fail(key, "expected a number");
-    double d = v.get<double>();
-    if (!std::isfinite(d)) fail(key, "not a finite number");
-    return d;
-  }
-  std::string string(const std::string& key, const std::string& fallback = {}) const {
-    if (!has(key)) return fallback;
-    if (!j_.at(key).is_string()) fail(key, "expected a string");
-    return j_.at(key).get<std::string>();
-  }
-  std::array<double, 3> vec3(const std::string& key) const {
-    if (!j_.contains(key)) fail(key, "missing (required)");
-    const json& a = j_.at(key);
-    if (!a.is_array() || a.size() != 3) fail(key, "expected an array of three numbers [x, y, z]");
-    std::array<double, 3> out{};
-    for (int i = 0; i < 3; ++i) out[i] = toNumber(a[i], key + "[" + std::to_string(i) + "]");
-    return out;
-  }
-  Reader child(const std::string& key) const {
-    if (!j_.contains(key)) fail(key, "missing (required)");
-    return Reader(j_.at(key), file_, join(key));
-  }
-  const json& raw() const { return j_; }
-  const std::string& file() const { return file_; }
-
- private:
-  const json& j_;
-  std::string file_;
-  std::string path_;
-};
+using Reader = JsonTable;
 
 ControlSurface readSurface(const Reader& r) {
   r.allowOnly({"max_deg", "rate_deg_s", "time_constant_s"});
@@ -368,25 +298,6 @@ std::string toJson(const CoefficientSet& s) {
   j["estimates"] = est;
   j["notes"] = s.notes;
   return j.dump(2) + "\n";
-}
-
-void writeFileAtomic(const std::filesystem::path& file, const std::string& text) {
-  namespace fs = std::filesystem;
-  fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
-  fs::create_directories(dir);
-  std::string name = ".";  // appended piecewise: GCC 12 misreports "." + string (-Wrestrict)
-  name += file.filename().string();
-  name += ".tmp.";
-  name += std::to_string(::getpid());
-  const fs::path tmp = dir / name;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(tmp.string(), "(file)", "cannot open for writing");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(tmp.string(), "(file)", "write failed");
-  }
-  fs::rename(tmp, file);
 }
 
 void writeCoefficientSet(const CoefficientSet& set, const std::filesystem::path& file) {

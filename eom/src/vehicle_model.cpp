@@ -80,14 +80,16 @@ VehicleModel::VehicleModel(const co::CoefficientSet& set) : set_(set) {
   }
   massMatrix_ = rigidMass_ + addedMass_;
   Eigen::FullPivLU<Matrix6> lu(massMatrix_);
-  if (!lu.isInvertible()) throw co::InputError(set_.sourceFile, "coefficients", "mass matrix M_RB + M_A is singular");
+  if (!lu.isInvertible())
+    throw manta::InputError(set_.sourceFile, "coefficients", "mass matrix M_RB + M_A is singular");
   massInverse_ = lu.inverse();
   // A physical mass matrix has a positive-definite symmetric part; a wrong-signed added
   // mass (e.g. Yvdot > m') makes the model unusable, so say so now.
   Eigen::SelfAdjointEigenSolver<Matrix6> es(0.5 * (massMatrix_ + massMatrix_.transpose()));
   if (es.eigenvalues().minCoeff() <= 0)
-    throw co::InputError(set_.sourceFile, "coefficients",
-                         "mass matrix M_RB + M_A is not positive definite (check the signs of the *dot coefficients)");
+    throw manta::InputError(
+        set_.sourceFile, "coefficients",
+        "mass matrix M_RB + M_A is not positive definite (check the signs of the *dot coefficients)");
 
   for (const auto& s : set_.strips) strips_.push_back({s.x, s.dx, s.Cdy * s.h, s.Cdz * s.b});
 

@@ -21,8 +21,9 @@ coefficients::CoefficientSet embeddedCoefficientSet(const std::filesystem::path&
                                                     cfd::CaptiveSolver& solver, int panels,
                                                     const cfd::PanelCaptiveOptions& opt) {
   if (vf.simulation.baseSet.empty())
-    throw co::InputError(vehicleFile.string(), "simulation.base_set",
-                         "a coefficient set needs a base set for the mass properties, propulsion and control limits");
+    throw manta::InputError(
+        vehicleFile.string(), "simulation.base_set",
+        "a coefficient set needs a base set for the mass properties, propulsion and control limits");
   const co::CoefficientSet base = co::onReference(co::readCoefficientSet(vf.simulation.baseSet), vf.reference.length,
                                                   "L", vf.reference.originAftOfNose);
   const auto P = cfd::addedMassPrime(*solver.addedMass(), vf.reference.rho, vf.reference.length);

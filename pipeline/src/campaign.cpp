@@ -68,7 +68,7 @@ void requireUndeflected(const std::filesystem::path& file, const cfd::VehicleFil
     const char* key = w.control == cfd::ControlKind::Rudder        ? "controls.rudder_deg"
                       : w.control == cfd::ControlKind::SternPlanes ? "controls.stern_planes_deg"
                                                                    : "controls.bow_planes_deg";
-    throw coefficients::InputError(
+    throw manta::InputError(
         file.string(), key,
         "captive tests set the deflections themselves: leave [controls] at 0 and give deflections in the test "
         "matrix (--matrix, keys rudder_deg / stern_planes_deg / bow_planes_deg, combinable with drift_deg or "

@@ -5,22 +5,22 @@
 #include <cmath>
 
 #include "manta/coefficients/conversions.hpp"
-#include "manta/coefficients/toml_table.hpp"
+#include "manta/common/toml_table.hpp"
 #include "manta/common/units.hpp"
 #include "manta/maneuvers/report.hpp"
 
 namespace manta::pipeline {
 
-using manta::coefficients::InputError;
+using manta::InputError;
 
 namespace {
 
-using Table = manta::coefficients::TomlTable;
+using Table = manta::TomlTable;
 
 }  // namespace
 
 Case readCase(const std::filesystem::path& file) {
-  const toml::table doc = manta::coefficients::parseTomlFile(file);
+  const toml::table doc = manta::parseTomlFile(file);
   Table top(&doc, file.string(), "");
   top.allowOnly({"coefficient_set", "maneuver", "depth_keeping", "integrator", "output"});
   Case c;
@@ -89,8 +89,8 @@ namespace mv = manta::maneuvers;
 void writeOutputs(const std::filesystem::path& dir, const std::string& stem, const std::string& json,
                   const std::string* csv, const MessageHandler& messages) {
   if (dir.empty()) return;
-  co::writeFileAtomic(dir / (stem + ".json"), json);
-  if (csv) co::writeFileAtomic(dir / (stem + ".csv"), *csv);
+  manta::writeFileAtomic(dir / (stem + ".json"), json);
+  if (csv) manta::writeFileAtomic(dir / (stem + ".csv"), *csv);
   notify(messages, MessageLevel::Info,
          "  wrote " + (dir / (stem + ".json")).string() + (csv ? " and .csv" : "") + "\n");
 }
@@ -142,8 +142,8 @@ bool runCase(const Case& c, const MessageHandler& messages) {
       say(mv::pullOutSummary(r));
       writeOutputs(c.outDir, "pullout", mv::pullOutJson(model, r, o), nullptr, messages);
       if (!c.outDir.empty()) {
-        co::writeFileAtomic(c.outDir / "pullout_positive_rudder.csv", mv::timeSeriesCsv(r.simulation[0]));
-        co::writeFileAtomic(c.outDir / "pullout_negative_rudder.csv", mv::timeSeriesCsv(r.simulation[1]));
+        manta::writeFileAtomic(c.outDir / "pullout_positive_rudder.csv", mv::timeSeriesCsv(r.simulation[0]));
+        manta::writeFileAtomic(c.outDir / "pullout_negative_rudder.csv", mv::timeSeriesCsv(r.simulation[1]));
       }
       return true;
     }

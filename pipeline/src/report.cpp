@@ -65,7 +65,7 @@ ReportSummary makeReport(const ReportOptions& o) {
     if (reference.empty() && !vf.simulation.referenceSet.empty()) reference = vf.simulation.referenceSet;
     // The three views of the geometry itself (appendages included), embedded as SVG.
     const auto mesh = cfd::buildMesh(vf.vehicle, cfd::MeshOptions::forPanelCount(vf.vehicle, 4000));
-    co::writeFileAtomic(data / "three_view.svg", cfd::threeViewSvg(mesh, vf.vehicle.name));
+    manta::writeFileAtomic(data / "three_view.svg", cfd::threeViewSvg(mesh, vf.vehicle.name));
     manifest["three_view_svg"] = fs::absolute(data / "three_view.svg").string();
     manifest["title"] = vf.vehicle.name + ": coefficients, stability and maneuvers";
   }
@@ -131,7 +131,7 @@ ReportSummary makeReport(const ReportOptions& o) {
   summary.maneuversOk = ok;
   if (!ok) return summary;
   summary.manifest = out / "report.json";
-  co::writeFileAtomic(summary.manifest, manifest.dump(2) + "\n");
+  manta::writeFileAtomic(summary.manifest, manifest.dump(2) + "\n");
   if (!o.render) return summary;
   const char* env = std::getenv("MANTA_REPORT_RENDERER");
   const fs::path renderer = !o.renderer.empty() ? o.renderer : env ? fs::path(env) : defaultReportRenderer();

@@ -31,9 +31,9 @@ RunSummary run(const RunOptions& o) {
   const cfd::VehicleFile vf = cfd::readVehicleFile(o.vehicleFile);
   requireUndeflected(o.vehicleFile, vf);
   if (vf.simulation.baseSet.empty())
-    throw co::InputError(o.vehicleFile.string(), "simulation.base_set",
-                         "manta run needs a base coefficient set for the mass properties, propulsion and control "
-                         "limits");
+    throw manta::InputError(o.vehicleFile.string(), "simulation.base_set",
+                            "manta run needs a base coefficient set for the mass properties, propulsion and control "
+                            "limits");
   RunSummary s;
   s.outDir = o.outDir.empty() ? fs::path("out") / o.vehicleFile.stem() : o.outDir;
   fs::create_directories(s.outDir);
@@ -59,7 +59,7 @@ RunSummary run(const RunOptions& o) {
   eo.length = vf.reference.length;
   s.fitted = co::extractCoefficients(s.batch.table(o.vehicleFile.string()), eo);
   info(fitsTable(s.fitted, vf.simulation.referenceSet, vf.reference.length));
-  co::writeFileAtomic(s.fitsJson, fitsJson(s.fitted, o.vehicleFile.string(), vf.reference.length));
+  manta::writeFileAtomic(s.fitsJson, fitsJson(s.fitted, o.vehicleFile.string(), vf.reference.length));
   db.insertFit(store.campaign, s.fitted, "manta run: seed extraction rules");
   // 3. The coefficient set: the base set on this reference, with the fits and added masses.
   s.set = embeddedCoefficientSet(o.vehicleFile, vf, s.fitted, *solver, panels, opt);

@@ -210,7 +210,7 @@ void expectVehicleError(const std::string& file, const std::string& keyRegex) {
   try {
     readVehicleFile(manta::test::sourcePath("tests/cfd/bad/" + file));
     ADD_FAILURE() << file << " was accepted";
-  } catch (const manta::coefficients::InputError& e) {
+  } catch (const manta::InputError& e) {
     EXPECT_TRUE(std::regex_search(e.what(), std::regex(file + ": " + keyRegex))) << e.what();
   }
 }
@@ -250,7 +250,7 @@ TEST(Geometry, CaptiveMatrixFromToml) {
     try {
       readCaptiveMatrix(f);
       ADD_FAILURE() << text << " accepted";
-    } catch (const manta::coefficients::InputError& e) {
+    } catch (const manta::InputError& e) {
       EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
     }
   };

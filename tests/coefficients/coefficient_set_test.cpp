@@ -7,6 +7,7 @@
 #include "test_support.hpp"
 
 using namespace manta::coefficients;
+using manta::InputError;
 using manta::test::sourcePath;
 
 TEST(CoefficientSet, ShippedSetsReadAndKeepRoddysMassProperties) {

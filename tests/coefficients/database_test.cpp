@@ -10,6 +10,7 @@
 #include "manta/coefficients/coefficient_set.hpp"
 
 using namespace manta::coefficients;
+using manta::InputError;
 
 namespace {
 std::string freshFile(const std::string& name) {

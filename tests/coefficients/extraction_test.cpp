@@ -11,6 +11,7 @@
 #include "manta/common/units.hpp"
 
 using namespace manta::coefficients;
+using manta::InputError;
 
 namespace {
 const double L = 4.261;

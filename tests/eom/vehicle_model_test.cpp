@@ -41,7 +41,7 @@ TEST(VehicleModel, AddedMassEntersTheMassMatrix) {
 TEST(VehicleModel, WrongSignedAddedMassIsRejected) {
   auto s = manta::test::nps();
   s.set("Yvdot", +1.0);  // more negative mass than the body has
-  EXPECT_THROW(VehicleModel{s}, co::InputError);
+  EXPECT_THROW(VehicleModel{s}, manta::InputError);
 }
 
 // Strip integrals of spec §2.5 against their closed forms for a constant section

@@ -1,5 +1,5 @@
 // The vehicle description file (TOML): hull, appendages, control deflections, mesh.
-// Errors name the file, the key and the reason (manta::coefficients::InputError).
+// Errors name the file, the key and the reason (manta::InputError).
 #pragma once
 
 #include <filesystem>

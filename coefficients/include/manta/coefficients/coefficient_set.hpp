@@ -13,19 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "manta/common/files.hpp"
+#include "manta/common/input_error.hpp"
+
 namespace manta::coefficients {
-
-/// Thrown for malformed or unphysical input. what() reads "FILE: KEY: reason".
-class InputError : public std::runtime_error {
- public:
-  InputError(std::string file, std::string key, const std::string& reason);
-  const std::string& file() const { return file_; }
-  const std::string& key() const { return key_; }
-
- private:
-  std::string file_;
-  std::string key_;
-};
 
 /// Reference quantities of the prime system.
 struct Reference {
@@ -139,8 +130,5 @@ CoefficientSet parseCoefficientSet(const std::string& json, const std::string& f
 std::string toJson(const CoefficientSet& set);
 /// Writes atomically (temporary file + rename).
 void writeCoefficientSet(const CoefficientSet& set, const std::filesystem::path& file);
-
-/// Writes text to a file atomically (temporary file in the same folder, then rename).
-void writeFileAtomic(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace manta::coefficients

@@ -34,7 +34,7 @@ struct Case {
   std::filesystem::path outDir;              ///< empty = do not write files
 };
 
-/// Reads a case file; errors name the file and the key (manta::coefficients::InputError).
+/// Reads a case file; errors name the file and the key (manta::InputError).
 Case readCase(const std::filesystem::path& file);
 
 /// Runs a case: the summary (and notes on missing or estimated coefficients) goes to

@@ -1,6 +1,6 @@
 // Strict reading of TOML input files (toml++): every key checked, every number finite,
 // every error naming the file, the key path and the reason (InputError). Shared by the
-// vehicle files (cfd) and the maneuver case files (app).
+// vehicle files and test matrices (cfd) and the maneuver case files (pipeline).
 #pragma once
 
 #include <toml++/toml.h>
@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/input_error.hpp"
 
-namespace manta::coefficients {
+namespace manta {
 
 /// Parses a TOML file; a syntax error becomes InputError(file, "(TOML)", "… (line N)").
 inline toml::table parseTomlFile(const std::filesystem::path& file) {
@@ -96,4 +96,4 @@ class TomlTable {
   std::string file_, path_;
 };
 
-}  // namespace manta::coefficients
+}  // namespace manta
