@@ -9,9 +9,12 @@ shift || true
 packages=(build-essential cmake pkg-config libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev
           libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libsqlite3-dev
           openfoam openmpi-bin  # OpenFOAM v1912: the RANS back end (manta captive --solver openfoam)
-          python3 python3-matplotlib)  # the report renderer (manta report)
-# The tests also open the report in a headless browser: MANTA_TEST_PACKAGES=1 adds Chromium.
-if [ "${MANTA_TEST_PACKAGES:-0}" = 1 ]; then packages+=(chromium); fi
+          python3 python3-matplotlib  # the report renderer (manta report)
+          python3-dev pybind11-dev python3-numpy)  # the Python module (import manta)
+# The tests also open the report in a headless browser, check its manifest against its JSON
+# schema and run the Python API's pytest suite: MANTA_TEST_PACKAGES=1 adds Chromium, jsonschema
+# and pytest.
+if [ "${MANTA_TEST_PACKAGES:-0}" = 1 ]; then packages+=(chromium python3-jsonschema python3-pytest); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

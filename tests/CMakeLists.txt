@@ -20,6 +20,8 @@ manta_test(eom_test eom/rigid_body_test.cpp eom/hydrostatics_test.cpp eom/vehicl
 target_link_libraries(coefficients_test PRIVATE PkgConfig::SQLITE3)  # the database test edits a file directly
 manta_test(maneuvers_test maneuvers/stability_test.cpp maneuvers/turning_circle_test.cpp
   maneuvers/zigzag_spiral_test.cpp)
+manta_test(pipeline_test pipeline/pipeline_test.cpp)
+target_link_libraries(pipeline_test PRIVATE manta_pipeline)
 
 # The CLI: bad input must name the file and key and exit non-zero.
 set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/app/bad_input)

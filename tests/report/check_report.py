@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Checks a manta report folder: every figure listed in figures/manifest.json exists as a PNG that
+"""Checks a manta report folder: report.json follows report/report.schema.json (and the renderer
+reads no key the schema lacks), every figure listed in figures/manifest.json exists as a PNG that
 decodes and is not blank and as an SVG that parses, shows data (plotted points > 0), and is
 embedded in report.html; the expected figures are there; optionally a headless-Chromium
 screenshot of the HTML is taken and must not be blank.
@@ -8,6 +9,7 @@ usage: check_report.py DIR EXPECTED_FIGURE[,...] [--screenshot FILE]
 """
 import json
 import os
+import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -16,6 +18,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.image as mpimg  # noqa: E402
+import jsonschema  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def fail(msg):
@@ -36,6 +41,19 @@ def main():
     if len(sys.argv) < 3:
         fail(__doc__)
     folder, expected = sys.argv[1], [e for e in sys.argv[2].split(",") if e]
+    schema = json.load(open(os.path.join(ROOT, "report", "report.schema.json")))
+    jsonschema.Draft202012Validator.check_schema(schema)
+    try:
+        jsonschema.validate(json.load(open(os.path.join(folder, "report.json"))), schema,
+                            cls=jsonschema.Draft202012Validator)
+    except jsonschema.ValidationError as e:
+        fail(f"report.json does not follow report/report.schema.json: {e.message} at {list(e.absolute_path)}")
+    # Every key the renderer reads from the manifest is described by the schema.
+    render = open(os.path.join(ROOT, "report", "render.py")).read()
+    read = set(re.findall(r'rep(?:\.get\(|\[)"([a-z_0-9]+)"', render))
+    if not read or read - set(schema["properties"]):
+        fail(f"render.py reads manifest keys the schema lacks: {sorted(read - set(schema['properties']))}")
+    print(f"  report.json follows the schema ({len(read)} keys read by the renderer)")
     manifest = json.load(open(os.path.join(folder, "figures", "manifest.json")))
     html = open(os.path.join(folder, "report.html")).read()
     for name in expected:
