@@ -24,9 +24,19 @@ ControlKind controlFromString(const Table& t, const std::string& s) {
 
 }  // namespace
 
+// The vehicle file's tables, checked key by key.
+static VehicleFile parseVehicleDocument(const toml::table& doc, const std::filesystem::path& path);
+
 VehicleFile readVehicleFile(const std::filesystem::path& path) {
+  return parseVehicleDocument(manta::parseTomlFile(path), path);
+}
+
+VehicleFile parseVehicleFile(const std::string& text, const std::filesystem::path& path) {
+  return parseVehicleDocument(manta::parseToml(text, path.string()), path);
+}
+
+static VehicleFile parseVehicleDocument(const toml::table& doc, const std::filesystem::path& path) {
   const std::string file = path.string();
-  const toml::table doc = manta::parseTomlFile(path);
   Table top(&doc, file, "");
   top.allowOnly({"vehicle", "hull", "appendage", "controls", "mesh", "reference", "simulation"});
   VehicleFile out;

@@ -18,6 +18,14 @@ void ExtractionOptions::validate() const {
 }
 
 namespace {
+// The row of the fit's covariance matrix that belongs to `name`, by the other terms' names.
+std::map<std::string, double> covarianceOf(const FitResult& f, const std::string& name) {
+  std::map<std::string, double> row;
+  const auto i = std::find(f.names.begin(), f.names.end(), name) - f.names.begin();
+  for (std::size_t j = 0; j < f.names.size(); ++j) row[f.names[j]] = f.covariance(i, Eigen::Index(j));
+  return row;
+}
+
 // A run of a test-by-test sweep moves only its test's own variable: a rudder run in drift (a
 // combined run of a tank matrix) belongs to the joint fit, not to the rudder or drift sweep.
 bool onlySwept(const CaptiveRun& r) {
@@ -79,9 +87,9 @@ std::vector<FittedCoefficient> extractCoefficients(const CaptiveTable& table, co
       } catch (const std::invalid_argument& e) {
         throw InputError(table.source, std::string(toString(test)) + " / " + linear, e.what());
       }
-      out.push_back({linear, f[linear], f.errorOf(linear), f.rSquared, f.points, f.xMin, f.xMax, model});
-      out.push_back({quadratic, f[quadratic], f.errorOf(quadratic), f.rSquared, f.points, f.xMin, f.xMax, model});
-      if (intercept) out.push_back({offset, f[offset], f.errorOf(offset), f.rSquared, f.points, f.xMin, f.xMax, model});
+      for (const auto& name : f.names)
+        out.push_back(
+            {name, f[name], f.errorOf(name), f.rSquared, f.points, f.xMin, f.xMax, model, covarianceOf(f, name)});
     }
   };
   const auto armRate = [&](const CaptiveRun& r) { return o.length / r.condition.armRadius; };
@@ -103,7 +111,8 @@ std::vector<FittedCoefficient> extractCoefficients(const CaptiveTable& table, co
     if (r.condition.test == CaptiveTest::Straight && onlySwept(r)) ones.push_back(1.0), xs.push_back(r.prime[0]);
   if (ones.size() >= 2) {
     const FitResult f = fitLinear({"Xuu"}, {ones}, xs, o.fit);
-    out.push_back({"Xuu", f["Xuu"], f.errorOf("Xuu"), f.rSquared, f.points, 1.0, 1.0, "X' = Xuu u'^2 (straight tows)"});
+    out.push_back({"Xuu", f["Xuu"], f.errorOf("Xuu"), f.rSquared, f.points, 1.0, 1.0, "X' = Xuu u'^2 (straight tows)",
+                   covarianceOf(f, "Xuu")});
   }
   return out;
 }
@@ -156,7 +165,8 @@ std::vector<FittedCoefficient> jointFit(const CaptiveTable& table, char equation
     out.push_back({used[j], f.value[Eigen::Index(j)], f.standardError[Eigen::Index(j)], f.rSquared, f.points,
                    *std::min_element(usedCols[j].begin(), usedCols[j].end()),
                    *std::max_element(usedCols[j].begin(), usedCols[j].end()),
-                   "joint " + E + "' over all " + (lateral ? "horizontal" : "vertical") + "-plane tests"});
+                   "joint " + E + "' over all " + (lateral ? "horizontal" : "vertical") + "-plane tests",
+                   covarianceOf(f, used[j])});
   return out;
 }
 

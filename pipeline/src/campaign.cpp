@@ -19,7 +19,10 @@ struct KeyWriter {
   void operator()(std::string_view name, long v) { add(name, fmt::format("{}", v)); }
   void operator()(std::string_view name, double v) { add(name, fmt::format("{}", v)); }
   void add(std::string_view name, const std::string& value) {
-    key += (key.empty() || key.back() == ' ' ? "" : " ") + std::string(name) + "=" + value;
+    if (!key.empty() && key.back() != ' ') key += ' ';  // piecewise: GCC 12 misreports "" + string (-Wrestrict)
+    key += name;
+    key += '=';
+    key += value;
   }
 };
 }  // namespace

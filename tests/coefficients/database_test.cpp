@@ -68,8 +68,9 @@ TEST(Database, FitsKeepTheirCoefficientsAndProvenance) {
   const auto c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
   db.insertRun(c, run(CaptiveTest::Drift, 0.1, 0.007));
   EXPECT_TRUE(db.latestFit(c).empty());
-  std::vector<FittedCoefficient> fit = {{"Yv", -0.0305, 4.9e-5, 0.99999, 15, -0.24, 0.24, "Y' = Yv v' + Yv|v| v'|v'|"},
-                                        {"Nv", -0.0149, 2.4e-5, 0.99998, 15, -0.24, 0.24, "N' = ..."}};
+  std::vector<FittedCoefficient> fit = {
+      {"Yv", -0.0305, 4.9e-5, 0.99999, 15, -0.24, 0.24, "Y' = Yv v' + Yv|v| v'|v'|", {}},
+      {"Nv", -0.0149, 2.4e-5, 0.99998, 15, -0.24, 0.24, "N' = ...", {}}};
   db.insertFit(c, fit, "seed rules, squared loss");
   fit[0].value = -0.031;
   db.insertFit(c, fit, "second fit");

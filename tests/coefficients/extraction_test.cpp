@@ -168,9 +168,9 @@ TEST(Extraction, AssembledSetTakesTheFitsAndKeepsTheRest) {
   const CoefficientSet base =
       readCoefficientSet(std::string(MANTA_SOURCE_DIR) + "/data/vehicles/suboff_roddy1990.json");
   ASSERT_FALSE(base.strips.empty());
-  const std::vector<FittedCoefficient> fitted = {{"Yv", -0.0306, 5e-5, 1, 15, -0.24, 0.24, "Y' = ..."},
-                                                 {"Yv|v|", -0.084, 2e-4, 1, 15, -0.24, 0.24, "Y' = ..."},
-                                                 {"Ydr|dr|", 0.002, 1e-4, 1, 5, -0.17, 0.17, "Y' = ..."}};
+  const std::vector<FittedCoefficient> fitted = {{"Yv", -0.0306, 5e-5, 1, 15, -0.24, 0.24, "Y' = ...", {}},
+                                                 {"Yv|v|", -0.084, 2e-4, 1, 15, -0.24, 0.24, "Y' = ...", {}},
+                                                 {"Ydr|dr|", 0.002, 1e-4, 1, 5, -0.17, 0.17, "Y' = ...", {}}};
   Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
   A(0, 0) = 0.0007;
   A(1, 1) = 0.0183;
@@ -277,4 +277,25 @@ TEST(Extraction, CombinedRunsStayOutOfSweepsAndTwoSidedArmsFitAnOffset) {
   EXPECT_NEAR(valueOf(q, "Zq_0"), -2e-5, 1e-12);
   EXPECT_NEAR(valueOf(q, "Mq"), -0.0043, 1e-11);
   EXPECT_NEAR(valueOf(q, "Mq_0"), 1e-5, 1e-12);
+}
+
+// Each fitted coefficient carries its covariance with the other terms of its fit: the diagonal
+// is the variance (standard error squared), the matrix is symmetric, and Yv and Yv|v| of a drift
+// sweep are strongly anticorrelated (v′ and v′|v′| are nearly collinear over ±14°).
+TEST(Extraction, CoefficientsCarryTheirFitCovariance) {
+  ExtractionOptions o;
+  o.length = L;
+  const auto c = extractCoefficients(synthetic(1e-4, 7), o);
+  auto find = [&](const std::string& n) {
+    for (const auto& k : c)
+      if (k.name == n) return k;
+    throw std::runtime_error(n);
+  };
+  const auto yv = find("Yv"), yvv = find("Yv|v|");
+  ASSERT_EQ(yv.covariance.size(), 2u);
+  EXPECT_NEAR(yv.covariance.at("Yv"), yv.standardError * yv.standardError, 1e-15);
+  EXPECT_DOUBLE_EQ(yv.covariance.at("Yv|v|"), yvv.covariance.at("Yv"));
+  const double rho = yv.covariance.at("Yv|v|") / (yv.standardError * yvv.standardError);
+  EXPECT_LT(rho, -0.8);
+  EXPECT_GT(rho, -1.0);
 }

@@ -24,6 +24,9 @@ struct VehicleFile {
 };
 
 VehicleFile readVehicleFile(const std::filesystem::path& file);
+/// The same from the text of a vehicle file; `file` names it in messages and is where relative
+/// paths (base_set, reference_set) are resolved from, as if the text were that file.
+VehicleFile parseVehicleFile(const std::string& text, const std::filesystem::path& file);
 
 /// A captive-test matrix written by the user (TOML): one [[run]] table per sweep,
 ///   [[run]]

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,8 @@ struct FittedCoefficient {
   int points = 0;
   double rangeMin = 0, rangeMax = 0;  ///< range of the regressor used (v′, w′, r′, q′ or δ [rad])
   std::string model;                  ///< the model form, e.g. "Y' = Yv v' + Yv|v| v'|v'|"
+  /// Covariance with every term of the same fit (itself included: the variance, standardError²).
+  std::map<std::string, double> covariance;
 };
 
 struct ExtractionOptions {

@@ -26,6 +26,16 @@ inline toml::table parseTomlFile(const std::filesystem::path& file) {
   }
 }
 
+/// Parses TOML text; `file` names it in messages.
+inline toml::table parseToml(const std::string& text, const std::string& file) {
+  try {
+    return toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, "(TOML)",
+                     std::string(e.description()) + " (line " + std::to_string(e.source().begin.line) + ")");
+  }
+}
+
 /// A view of one TOML table (possibly absent) with its key path for messages.
 class TomlTable {
  public:
