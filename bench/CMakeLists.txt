@@ -13,3 +13,7 @@ target_link_libraries(manta_panel_convergence PRIVATE manta_cfd)
 # Potential-flow loads at high panel counts (the junction check of docs/panel_method.md).
 add_executable(manta_high_resolution high_resolution.cpp)
 target_link_libraries(manta_high_resolution PRIVATE manta_cfd)
+
+# The C++ half of bench/python_overhead.py (a loop of turning circles).
+add_executable(manta_turn_loop turn_loop.cpp)
+target_link_libraries(manta_turn_loop PRIVATE manta_maneuvers)

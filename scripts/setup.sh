@@ -5,6 +5,7 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
 shift || true
+mkdir -p "$build" && build="$(cd "$build" && pwd)"
 
 packages=(build-essential cmake pkg-config libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev
           libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libsqlite3-dev
@@ -28,3 +29,14 @@ fi
 
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
 cmake --build "$build" -j "$(nproc)"
+
+# The Python module (build/python/manta) of the default build: on Debian's python3 path through a
+# .pth file in its site directory for local packages, where the set-up runs as root; otherwise
+# PYTHONPATH. (Other build trees, the sanitizer's for one, are not installed.)
+[ "$build" = "$here/build" ] || exit 0
+site="$(/usr/bin/python3 -c 'import site; print(site.getsitepackages()[0])' 2>/dev/null || true)"
+if [ -n "$site" ] && mkdir -p "$site" 2>/dev/null && [ -w "$site" ]; then
+  echo "$build/python" > "$site/manta.pth"
+else
+  echo "manta setup: add $build/python to PYTHONPATH to import manta"
+fi

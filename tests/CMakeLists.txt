@@ -110,3 +110,17 @@ set_tests_properties(report_suboff_aff8 report_nps PROPERTIES TIMEOUT 600)
 # the program prints today.
 add_test(NAME doc_outputs
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/app/check_doc_outputs.py $<TARGET_FILE:manta> ${PROJECT_SOURCE_DIR})
+
+# The Python API: its pytest suite, and the README's Python example run as written.
+set(MANTA_PYTHON_TEST_ENV "MANTA_PYTHON_DIR=${MANTA_PYTHON_DIR};PYTHONPATH=${MANTA_PYTHON_DIR};MANTA_CLI=$<TARGET_FILE:manta>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+if(MANTA_SANITIZE)
+  # The interpreter is not instrumented: the sanitizer runtimes are preloaded for the module, and
+  # leak checking is off (the interpreter keeps its objects to the end).
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE ASAN_LIB OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE UBSAN_LIB OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(APPEND MANTA_PYTHON_TEST_ENV ";LD_PRELOAD=${ASAN_LIB}:${UBSAN_LIB};ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
+add_test(NAME python_api COMMAND ${MANTA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+add_test(NAME python_readme_example COMMAND ${MANTA_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/app/run_readme_python.py
+  ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(python_api python_readme_example PROPERTIES ENVIRONMENT "${MANTA_PYTHON_TEST_ENV}" TIMEOUT 600)

@@ -3,6 +3,7 @@
 #include "manta/cfd/captive.hpp"
 
 #include <memory>
+#include <optional>
 
 #include "bindings.hpp"
 #include "manta/coefficients/database.hpp"
@@ -204,13 +205,15 @@ void bindCaptive(py::module_& m) {
           "6 × 6 added-mass matrix about the origin, body axes, SI")
       .def(
           "run_matrix",
-          [](PanelSolver& s, const std::vector<co::CaptiveCondition>& matrix, const std::filesystem::path& csv,
-             const std::filesystem::path& database, const py::object& progress) {
+          [](PanelSolver& s, const std::vector<co::CaptiveCondition>& matrix,
+             const std::optional<std::filesystem::path>& csvPath, const std::optional<std::filesystem::path>& database,
+             const py::object& progress) {
+            const std::filesystem::path csv = csvPath.value_or(std::filesystem::path());
             const MessageHandler handler = messageHandler(progress);
             std::unique_ptr<co::Database> db;
             cfd::CaptiveStore store;
-            if (!database.empty()) {
-              db = std::make_unique<co::Database>(database);
+            if (database) {
+              db = std::make_unique<co::Database>(*database);
               const auto& vf = s.vehicle->file;
               store = {db.get(), db->campaign(vf.vehicle.name, co::fingerprint(s.vehicle->text), "panel",
                                               pipeline::campaignSettings(s.options, vf.reference))};
@@ -218,7 +221,7 @@ void bindCaptive(py::module_& m) {
             py::gil_scoped_release release;
             return cfd::runMatrix(*s.solver, matrix, csv, store, handler);
           },
-          py::arg("matrix"), py::arg("csv") = std::filesystem::path(), py::arg("database") = std::filesystem::path(),
+          py::arg("matrix"), py::arg("csv") = py::none(), py::arg("database") = py::none(),
           py::arg("progress") = py::none(),
           "Runs a matrix: through the database if given (finished runs served, new ones stored as they finish), "
           "rows to `csv`; progress(level, text, done, total) is called per run.");

@@ -118,6 +118,9 @@ class PythonController final : public eom::Controller {
       return c;
     } catch (py::error_already_set& e) {
       error_ = std::make_unique<py::error_already_set>(std::move(e));
+    } catch (py::builtin_exception& e) {  // value_error, type_error …: raised as themselves
+      e.set_error();
+      error_ = std::make_unique<py::error_already_set>();
     } catch (const std::exception& e) {
       error_ = std::make_unique<py::error_already_set>(
           (PyErr_SetString(PyExc_RuntimeError, e.what()), py::error_already_set()));
