@@ -37,7 +37,7 @@ void addCommon(CLI::App* sub, ManeuverArgs& a) {
   sub->add_option("--rtol", a.rtol, "CVODE relative tolerance")->capture_default_str();
   sub->add_option("--atol", a.atol, "CVODE absolute tolerance (scaled per state)")->capture_default_str();
   sub->add_option("--method", a.method, "integrator: bdf (dense Newton) or adams (fixed point)")
-      ->check(CLI::IsMember({"bdf", "adams"}))
+      ->check(CLI::IsMember(enumNames(eom::kIntegrationMethodNames)))
       ->capture_default_str();
   sub->add_option("--planes", a.planes, "stern planes: depth-keeping (PD controller) or fixed")
       ->check(CLI::IsMember({"depth-keeping", "fixed"}))

@@ -15,11 +15,8 @@ namespace {
 using Table = manta::TomlTable;
 
 ControlKind controlFromString(const Table& t, const std::string& s) {
-  if (s == "none") return ControlKind::None;
-  if (s == "rudder") return ControlKind::Rudder;
-  if (s == "stern_planes") return ControlKind::SternPlanes;
-  if (s == "bow_planes") return ControlKind::BowPlanes;
-  t.fail("control", "expected none, rudder, stern_planes or bow_planes");
+  if (const auto k = enumFromName(kControlKindNames, s)) return *k;
+  t.fail("control", "expected one of " + enumNameList(kControlKindNames));
 }
 
 }  // namespace

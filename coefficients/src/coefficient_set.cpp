@@ -17,12 +17,10 @@ namespace manta::coefficients {
 
 using nlohmann::json;
 
-std::string toString(PropulsionModel m) { return m == PropulsionModel::CommandSpeed ? "command_speed" : "nps_epsilon"; }
+std::string toString(PropulsionModel m) { return std::string(enumName(kPropulsionModelNames, m)); }
 
 std::optional<PropulsionModel> propulsionModelFromString(const std::string& s) {
-  if (s == "command_speed") return PropulsionModel::CommandSpeed;
-  if (s == "nps_epsilon") return PropulsionModel::NpsEpsilon;
-  return std::nullopt;
+  return enumFromName(kPropulsionModelNames, s);
 }
 
 double CoefficientSet::get(const std::string& key) const {

@@ -14,12 +14,10 @@
 
 namespace manta::eom {
 
-std::string toString(IntegrationMethod m) { return m == IntegrationMethod::BDF ? "bdf" : "adams"; }
+std::string toString(IntegrationMethod m) { return std::string(enumName(kIntegrationMethodNames, m)); }
 
 std::optional<IntegrationMethod> integrationMethodFromString(const std::string& s) {
-  if (s == "bdf") return IntegrationMethod::BDF;
-  if (s == "adams") return IntegrationMethod::Adams;
-  return std::nullopt;
+  return enumFromName(kIntegrationMethodNames, s);
 }
 
 void IntegratorOptions::validate() const {

@@ -61,7 +61,7 @@ Case readCase(const std::filesystem::path& file) {
   Table in = top.child("integrator");
   in.allowOnly({"method", "rtol", "atol", "max_step"});
   auto method = eom::integrationMethodFromString(in.string("method", "bdf"));
-  if (!method) in.fail("method", "expected \"bdf\" or \"adams\"");
+  if (!method) in.fail("method", "expected one of " + enumNameList(eom::kIntegrationMethodNames));
   c.options.integrator.method = *method;
   c.options.integrator.relativeTolerance = in.number("rtol", c.options.integrator.relativeTolerance);
   c.options.integrator.absoluteTolerance = in.number("atol", c.options.integrator.absoluteTolerance);

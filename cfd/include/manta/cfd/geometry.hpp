@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "manta/common/enum_names.hpp"
+
 namespace manta::cfd {
 
 /// An axisymmetric hull: radius r(s) for 0 <= s <= length (s aft of the nose).
@@ -55,6 +57,11 @@ struct Section {
 Section sectionFromName(const std::string& name);
 
 enum class ControlKind { None, Rudder, SternPlanes, BowPlanes };
+/// The names in vehicle files ([[appendage]] control).
+inline constexpr EnumName<ControlKind> kControlKindNames[] = {{ControlKind::None, "none"},
+                                                              {ControlKind::Rudder, "rudder"},
+                                                              {ControlKind::SternPlanes, "stern_planes"},
+                                                              {ControlKind::BowPlanes, "bow_planes"}};
 
 /// A trapezoidal wing mounted on the hull. The planform is given on radial stations:
 /// chord c(r) linear from rootChord at rootRadius to tipChord at rootRadius + span;

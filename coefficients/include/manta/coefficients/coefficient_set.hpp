@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "manta/common/enum_names.hpp"
 #include "manta/common/files.hpp"
 #include "manta/common/input_error.hpp"
 
@@ -63,6 +64,9 @@ struct CrossFlowStrip {
 };
 
 enum class PropulsionModel { CommandSpeed, NpsEpsilon };
+/// The names in set files (propulsion.model).
+inline constexpr EnumName<PropulsionModel> kPropulsionModelNames[] = {{PropulsionModel::CommandSpeed, "command_speed"},
+                                                                      {PropulsionModel::NpsEpsilon, "nps_epsilon"}};
 std::string toString(PropulsionModel m);
 std::optional<PropulsionModel> propulsionModelFromString(const std::string& s);
 

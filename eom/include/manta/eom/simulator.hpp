@@ -9,11 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "manta/common/enum_names.hpp"
 #include "manta/eom/vehicle_model.hpp"
 
 namespace manta::eom {
 
 enum class IntegrationMethod { BDF, Adams };
+/// The names in case files and on the command line (--method bdf|adams).
+inline constexpr EnumName<IntegrationMethod> kIntegrationMethodNames[] = {{IntegrationMethod::BDF, "bdf"},
+                                                                          {IntegrationMethod::Adams, "adams"}};
 std::string toString(IntegrationMethod m);
 std::optional<IntegrationMethod> integrationMethodFromString(const std::string& s);
 
