@@ -15,6 +15,7 @@
 #include "manta/cfd/openfoam.hpp"
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/database.hpp"
+#include "manta/common/process.hpp"
 #include "manta/pipeline/assemble.hpp"
 #include "manta/pipeline/campaign.hpp"
 
@@ -35,15 +36,6 @@ struct Args {
   int np = 1, iterations = 800, stlPanels = 16000;
   bool prepare = false, collect = false, laminar = false;
 };
-
-// Whether an executable is on PATH (searched directly, no shell).
-bool onPath(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "");
-  for (std::string d; std::getline(dirs, d, ':');)
-    if (!d.empty() && ::access((fs::path(d) / program).c_str(), X_OK) == 0) return true;
-  return false;
-}
 
 std::string addedMassJson(const Eigen::Matrix<double, 6, 6>& M, const Eigen::Matrix<double, 6, 6>& P,
                           const cfd::CaptiveReference& ref, int panels) {
@@ -90,7 +82,7 @@ int runCaptive(const Args& a) {
     fo.mode = a.prepare   ? cfd::OpenFoamOptions::Mode::Prepare
               : a.collect ? cfd::OpenFoamOptions::Mode::Collect
                           : cfd::OpenFoamOptions::Mode::Run;
-    if (!a.prepare && !onPath("simpleFoam"))
+    if (!a.prepare && !manta::onPath("simpleFoam"))
       throw std::runtime_error(
           "--solver openfoam: simpleFoam not found (install Debian's openfoam package: bash scripts/setup.sh)");
   }

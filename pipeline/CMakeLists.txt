@@ -6,8 +6,7 @@ add_library(manta_pipeline
   src/assemble.cpp
   src/maneuver_case.cpp
   src/run.cpp
-  src/report.cpp
-  src/process.cpp)
+  src/report.cpp)
 target_include_directories(manta_pipeline PUBLIC include)
 target_link_libraries(manta_pipeline PUBLIC manta_cfd manta_maneuvers PRIVATE fmt::fmt nlohmann_json::nlohmann_json
   PkgConfig::TOMLPP)

@@ -462,7 +462,7 @@ def coefficient_section(cset, ref, fits):
         diff = f"{100 * (c['value'] - rv) / abs(rv):+.1f} %" if rv else "–"
         se = stderr[key]["stderr"] if key in stderr else c.get("stderr")
         rows.append([html.escape(key), fmt(c["value"]), fmt(se, 2), fmt(rv), diff,
-                     html.escape(c.get("source", ""))[:140]])
+                     html.escape(c.get("source", "")[:140])])
     return table(["coefficient", "value", "std. error", "reference", "difference", "source"], rows, left=1)
 
 
@@ -497,7 +497,7 @@ def main():
     out = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(rep['title'])}</title>"
            f"<style>{CSS}</style></head><body>", f"<h1>{html.escape(rep['title'])}</h1>",
            f"<p class='note'>manta report of {html.escape(rep['input'])}; coefficient set "
-           f"{html.escape(rep['set'])}. Prime system: L = {L} m ({cset['reference']['length_name']}), origin "
+           f"{html.escape(rep['set'])}. Prime system: L = {L} m ({html.escape(cset['reference']['length_name'])}), origin "
            f"{cset['reference']['origin_aft_of_nose']} m aft of the nose, ρ = {cset['reference']['rho']} kg/m³.</p>",
            "<h2>Vehicle</h2>"]
     if rep.get("three_view_svg"):  # the geometry's own three views (vehicle file input)

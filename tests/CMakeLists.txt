@@ -124,3 +124,11 @@ add_test(NAME python_api COMMAND ${MANTA_PYTHON_EXECUTABLE} -m pytest -q -p no:c
 add_test(NAME python_readme_example COMMAND ${MANTA_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/app/run_readme_python.py
   ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(python_api python_readme_example PROPERTIES ENVIRONMENT "${MANTA_PYTHON_TEST_ENV}" TIMEOUT 600)
+
+# Issue 15: nothing from an input file becomes markup in the report.
+add_test(NAME report_hostile_names COMMAND ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_hostile_report.py
+  $<TARGET_FILE:manta> ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json hostile_report)
+set_tests_properties(report_hostile_names PROPERTIES TIMEOUT 300)
+add_test(NAME cli_no_injection COMMAND ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_path_injection.py
+  $<TARGET_FILE:manta> ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json injection)
+set_tests_properties(cli_no_injection PROPERTIES TIMEOUT 300)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "manta/common/names.hpp"
 #include "manta/common/units.hpp"
 
 namespace manta::cfd {
@@ -272,6 +273,14 @@ Eigen::Matrix3d deflectionRotation(const Wing& w) {
 }
 
 void Vehicle::validate() const {
+  if (!isVehicleName(name))
+    throw std::invalid_argument("name: \"" + name + "\" is not a vehicle name: " + kVehicleNameRule);
+  for (const auto& w : wings)
+    if (!isPartName(w.name))
+      throw std::invalid_argument("appendage \"" + w.name + "\": not a part name: " + kPartNameRule);
+  for (const auto& r : rings)
+    if (!isPartName(r.name))
+      throw std::invalid_argument("ring wing \"" + r.name + "\": not a part name: " + kPartNameRule);
   if (!hull) throw std::invalid_argument("hull: missing");
   const double L = hull->length();
   if (!(L > 0)) throw std::invalid_argument("hull: length must be positive");

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "manta/common/names.hpp"
+
 namespace manta::cfd {
 
 void MeshOptions::validate() const {
@@ -800,7 +802,7 @@ std::string threeViewSvg(const SurfaceMesh& m, const std::string& title) {
   std::ostringstream o;
   o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' viewBox='0 0 " << W << " " << H
     << "' font-family='sans-serif'>\n<rect width='100%' height='100%' fill='white'/>\n";
-  o << "<text x='" << margin << "' y='" << margin * 0.9 << "' font-size='20'>" << title << "</text>\n";
+  o << "<text x='" << margin << "' y='" << margin * 0.9 << "' font-size='20'>" << escapeMarkup(title) << "</text>\n";
   for (const auto& vw : views) {
     auto X = [&](const Eigen::Vector3d& p) { return vw.ox + (p[vw.a] - lo[vw.a]) * scale; };
     auto Y = [&](const Eigen::Vector3d& p) { return vw.oy + (p[vw.b] - lo[vw.b]) * scale; };

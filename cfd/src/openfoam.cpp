@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -21,6 +22,7 @@
 #include <sstream>
 
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/process.hpp"
 #include "manta/common/units.hpp"
 
 namespace manta::cfd {
@@ -81,12 +83,12 @@ Vehicle deflected(Vehicle v, const CaptiveCondition& c) {
 // Runs `bash Allrun` in a case folder with the environment OpenFOAM v1912 needs; returns the
 // exit status. Output goes to the case's log files (the script writes one per step).
 int runAllrun(const fs::path& dir, int processes) {
-  const std::string cmd = fmt::format(
-      "cd '{}' && WM_PROJECT_DIR=${{WM_PROJECT_DIR:-/usr/share/openfoam}} bash ./Allrun {} > log.Allrun 2>&1",
-      dir.string(), processes);
-  const int status = std::system(cmd.c_str());
-  if (status == -1) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  // No shell: the folder and the rank count reach bash as arguments, whatever the path holds.
+  ProcessOptions o;
+  o.workingDirectory = dir;
+  o.output = "log.Allrun";
+  if (!std::getenv("WM_PROJECT_DIR")) o.environment["WM_PROJECT_DIR"] = "/usr/share/openfoam";
+  return runProcess({"bash", "./Allrun", std::to_string(processes)}, o);
 }
 
 std::string readFile(const fs::path& f) {

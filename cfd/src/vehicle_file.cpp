@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "manta/common/names.hpp"
 #include "manta/common/toml_table.hpp"
 #include "manta/common/units.hpp"
 
@@ -48,7 +49,13 @@ static VehicleFile parseVehicleDocument(const toml::table& doc, const std::files
       veh.fail("preset", e.what());
     }
   }
-  v.name = veh.string("name", v.name.empty() ? path.stem().string() : v.name);
+  // Without a name, the file's own name with anything outside the vehicle-name characters as _.
+  std::string stem = path.stem().string();
+  for (char& c : stem)
+    if (!isVehicleName(std::string(1, c)) && c != ' ') c = '_';
+  if (stem.empty() || !isVehicleName(stem)) stem = "vehicle";
+  v.name = veh.string("name", v.name.empty() ? stem : v.name);
+  if (!isVehicleName(v.name)) veh.fail("name", "\"" + v.name + "\" is not a vehicle name: " + kVehicleNameRule);
 
   Table hull = top.child("hull");
   if (hull.present()) {
@@ -86,6 +93,7 @@ static VehicleFile parseVehicleDocument(const toml::table& doc, const std::files
                    "roll_deg", "section", "control", "hinge", "cap_tip"});
       Wing w;
       w.name = a.string("name", "appendage" + std::to_string(i));
+      if (!isPartName(w.name)) a.fail("name", "\"" + w.name + "\" is not a part name: " + kPartNameRule);
       w.rootChord = a.number("root_chord");
       w.tipChord = a.number("tip_chord", w.rootChord);
       w.rootRadius = a.number("root_radius", 0.0);

@@ -9,10 +9,10 @@
 
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/conversions.hpp"
+#include "manta/common/process.hpp"
 #include "manta/common/units.hpp"
 #include "manta/pipeline/maneuver_case.hpp"
 #include "manta/pipeline/run.hpp"
-#include "process.hpp"
 
 #ifndef MANTA_REPORT_RENDERER
 #define MANTA_REPORT_RENDERER "report/render.py"
@@ -141,7 +141,7 @@ ReportSummary makeReport(const ReportOptions& o) {
                           : py                             ? fs::path(py)
                           : fs::exists("/usr/bin/python3") ? fs::path("/usr/bin/python3")
                                                            : fs::path("python3");
-  const int status = runProcess({python.string(), renderer.string(), out.string()});
+  const int status = manta::runProcess({python.string(), renderer.string(), out.string()});
   if (status != 0)
     throw std::runtime_error(
         fmt::format("report renderer failed ({} {} {}: exit status {}); it needs python3 and "
