@@ -1,9 +1,13 @@
 #include "manta/maneuvers/maneuvers.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+
+#include "manta/common/units.hpp"
 
 namespace manta::maneuvers {
 
@@ -84,6 +88,38 @@ double meanOf(const std::vector<eom::Sample>& s, Window w, int index) {
 
 }  // namespace
 
+LossOfControl lossOfControl(const eom::SimulationResult& sim, double length, const ControlEnvelope& e) {
+  LossOfControl l;
+  if (sim.samples.empty()) return l;
+  // Track length travelled up to each sample (trapezoidal), for the depth-runaway window.
+  const auto& S = sim.samples;
+  std::vector<double> track(S.size(), 0.0);
+  for (std::size_t i = 1; i < S.size(); ++i)
+    track[i] = track[i - 1] + 0.5 * (speedOf(S[i].x) + speedOf(S[i - 1].x)) * (S[i].t - S[i - 1].t);
+  std::size_t first = 0;  // the earliest sample within depthTrack L behind sample i
+  for (std::size_t i = 0; i < S.size(); ++i) {
+    const auto& s = S[i];
+    while (track[i] - track[first] > e.depthTrack * length) ++first;
+    double dz = 0;
+    for (std::size_t j = first; j < i; ++j)
+      if (std::abs(s.x[ix::z0] - S[j].x[ix::z0]) > std::abs(dz)) dz = s.x[ix::z0] - S[j].x[ix::z0];
+    const double phi = s.x[ix::phi], theta = s.x[ix::theta];
+    if (std::abs(phi) > e.maxHeel)
+      l.what = fmt::format("heel {:+.1f} deg beyond ±{:.0f} deg", phi * kDegPerRad, e.maxHeel * kDegPerRad);
+    else if (std::abs(theta) > e.maxPitch)
+      l.what = fmt::format("pitch {:+.1f} deg beyond ±{:.0f} deg", theta * kDegPerRad, e.maxPitch * kDegPerRad);
+    else if (std::abs(dz) > e.maxDepthChange * length)
+      l.what = fmt::format("depth change {:+.2f} m within {:g} L of track, beyond ±{:g} L = {:.2f} m", dz, e.depthTrack,
+                           e.maxDepthChange, e.maxDepthChange * length);
+    if (!l.what.empty()) {
+      l.lost = true;
+      l.time = s.t;
+      return l;
+    }
+  }
+  return l;
+}
+
 TurningCircleResult turningCircle(const eom::VehicleModel& model, double rudder, const ManeuverOptions& o) {
   o.validate(model);
   if (model.maxRudder() <= 0) throw std::invalid_argument("rudder: the vehicle has no rudder (controls.rudder)");
@@ -94,6 +130,8 @@ TurningCircleResult turningCircle(const eom::VehicleModel& model, double rudder,
   res.simulation = eom::simulate(model, ctl, eom::straightAhead(o.speed), 0.0, o.approachTime + o.duration,
                                  o.sampleInterval, o.integrator);
   if (!res.simulation.status.ok()) res.warnings.push_back(res.simulation.status.message);
+  res.lossOfControl = lossOfControl(res.simulation, model.length(), o.envelope);
+  if (res.lossOfControl.lost) res.warnings.push_back("loss of control: " + res.lossOfControl.what);
   auto& m = res.metrics;
   m.rudder = rudder;
   const auto& S = res.simulation.samples;
@@ -146,8 +184,8 @@ TurningCircleResult turningCircle(const eom::VehicleModel& model, double rudder,
     const auto& x = S[i].x;
     const double ph = x[ix::phi], th = x[ix::theta];
     psiDot += (x[ix::q] * std::sin(ph) + x[ix::r] * std::cos(ph)) / std::cos(th);
-    const double zDot = -x[ix::u] * std::sin(th) + x[ix::v] * std::cos(th) * std::sin(ph) +
-                        x[ix::w] * std::cos(th) * std::cos(ph);
+    const double zDot =
+        -x[ix::u] * std::sin(th) + x[ix::v] * std::cos(th) * std::sin(ph) + x[ix::w] * std::cos(th) * std::cos(ph);
     const double U = speedOf(x);
     Uh += std::sqrt(std::max(0.0, U * U - zDot * zDot));
   }
@@ -248,6 +286,8 @@ ZigzagResult zigzag(const eom::VehicleModel& model, ZigzagPlane plane, double de
   res.simulation = eom::simulate(model, ctl, eom::straightAhead(o.speed), 0.0, o.approachTime + o.duration,
                                  o.sampleInterval, o.integrator);
   if (!res.simulation.status.ok()) res.warnings.push_back(res.simulation.status.message);
+  res.lossOfControl = lossOfControl(res.simulation, model.length(), o.envelope);
+  if (res.lossOfControl.lost) res.warnings.push_back("loss of control: " + res.lossOfControl.what);
   auto& m = res.metrics;
   m.plane = plane;
   m.deflection = deflection;
@@ -333,8 +373,21 @@ PullOutResult pullOut(const eom::VehicleModel& model, double rudder, double turn
     m.yawRateBefore[side] = meanYawRate(res.simulation[side], 0.9 * turnTime, turnTime);
     m.residualYawRate[side] = meanYawRate(res.simulation[side], turnTime + 0.9 * releaseTime, turnTime + releaseTime);
   }
+  m.releaseTimePrime = releaseTime * o.speed / model.length();
+  for (const auto& sim : res.simulation)
+    if (!res.lossOfControl.lost) res.lossOfControl = lossOfControl(sim, model.length(), o.envelope);
+  if (!res.simulation[0].status.ok() || !res.simulation[1].status.ok() || res.lossOfControl.lost)
+    return res;  // no verdict
   const double ref = std::max(std::abs(m.yawRateBefore[0]), std::abs(m.yawRateBefore[1]));
-  m.stable = std::abs(m.residualYawRate[0]) < 0.01 * ref && std::abs(m.residualYawRate[1]) < 0.01 * ref;
+  bool small = true, settled = true;
+  for (int side = 0; side < 2; ++side) {
+    const double r = m.residualYawRate[side];
+    const double before = meanYawRate(res.simulation[side], turnTime + 0.8 * releaseTime, turnTime + 0.9 * releaseTime);
+    small = small && std::abs(r) < 0.01 * ref;
+    settled = settled && std::abs(r - before) <= 0.02 * std::abs(r);
+  }
+  m.verdict = small ? Verdict::Stable : settled ? Verdict::Unstable : Verdict::Undetermined;
+  m.stable = m.verdict == Verdict::Stable;
   return res;
 }
 
@@ -366,8 +419,16 @@ SpiralResult spiral(const eom::VehicleModel& model, double maxRudder, double ste
       if (s.t >= t0 && s.t <= t1) U += speedOf(s.x), ++k;
     p.speed = k ? U / k : o.speed;
     p.yawRatePrime = p.yawRate * L / p.speed;
+    // Settled: r′ over the last eighth of the hold within 0.005 of the eighth before.
+    const double tm = t1 - 0.125 * holdTime;
+    const double late = meanYawRate(res.simulation, tm, t1), early = meanYawRate(res.simulation, t0, tm);
+    p.steady = std::abs(late - early) * L / p.speed < 0.005;
     res.points.push_back(p);
   }
+  res.holdTimePrime = holdTime * o.speed / L;
+  res.lossOfControl = lossOfControl(res.simulation, L, o.envelope);
+  res.settled = res.simulation.status.ok() && !res.lossOfControl.lost &&
+                std::all_of(res.points.begin(), res.points.end(), [](const SpiralPoint& p) { return p.steady; });
   // Loop: rudder angles where the down and up branches turn in opposite directions.
   std::vector<double> differing;
   for (const auto& d : res.points)
@@ -380,6 +441,7 @@ SpiralResult spiral(const eom::VehicleModel& model, double maxRudder, double ste
     res.loopWidth = *hi - *lo + step;
     res.hysteresis = true;
   }
+  res.verdict = !res.settled ? Verdict::Undetermined : res.hysteresis ? Verdict::Unstable : Verdict::Stable;
   return res;
 }
 

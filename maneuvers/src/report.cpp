@@ -90,6 +90,20 @@ std::string timeSeriesCsv(const eom::SimulationResult& sim) {
   return o.str();
 }
 
+namespace {
+json lossJson(const LossOfControl& l) {
+  return l.lost ? json{{"lost", true}, {"time_s", l.time}, {"what", l.what}} : json{{"lost", false}};
+}
+
+std::string lossLine(const LossOfControl& l, const char* maneuver) {
+  return l.lost ? fmt::format(
+                      "  LOSS OF CONTROL at t = {:.1f} s: {}; this run is not a {} and its figures are not "
+                      "its metrics\n",
+                      l.time, l.what, maneuver)
+                : std::string();
+}
+}  // namespace
+
 std::string turningCircleJson(const eom::VehicleModel& model, const TurningCircleResult& r, const ManeuverOptions& o) {
   const auto& m = r.metrics;
   const double L = model.length();
@@ -125,6 +139,7 @@ std::string turningCircleJson(const eom::VehicleModel& model, const TurningCircl
               {"max_pitch_deg", m.maxPitch * kDegPerRad},
               {"steady", m.steady}}},
             {"warnings", r.warnings},
+            {"loss_of_control", lossJson(r.lossOfControl)},
             {"integrator", statsJson(r.simulation)}};
   return j.dump(2) + "\n";
 }
@@ -149,6 +164,7 @@ std::string zigzagJson(const eom::VehicleModel& model, const ZigzagResult& r, co
               {"period_s", opt(m.period)},
               {"depth_overshoots_m", dz}}},
             {"warnings", r.warnings},
+            {"loss_of_control", lossJson(r.lossOfControl)},
             {"integrator", statsJson(r.simulation)}};
   return j.dump(2) + "\n";
 }
@@ -162,7 +178,10 @@ std::string pullOutJson(const eom::VehicleModel& model, const PullOutResult& r, 
              {{"rudder_deg", m.rudder * kDegPerRad},
               {"yaw_rate_before_deg_s", {m.yawRateBefore[0] * kDegPerRad, m.yawRateBefore[1] * kDegPerRad}},
               {"residual_yaw_rate_deg_s", {m.residualYawRate[0] * kDegPerRad, m.residualYawRate[1] * kDegPerRad}},
-              {"stable", m.stable}}},
+              {"stable", m.stable},
+              {"verdict", enumName(kVerdictNames, m.verdict)},
+              {"release_time_prime", m.releaseTimePrime}}},
+            {"loss_of_control", lossJson(r.lossOfControl)},
             {"integrator", {statsJson(r.simulation[0]), statsJson(r.simulation[1])}}};
   return j.dump(2) + "\n";
 }
@@ -178,7 +197,13 @@ std::string spiralJson(const eom::VehicleModel& model, const SpiralResult& r, co
   json j = {{"maneuver", "spiral"},
             {"vehicle", vehicleJson(model)},
             {"options", optionsJson(o)},
-            {"metrics", {{"hysteresis", r.hysteresis}, {"loop_width_deg", r.loopWidth * kDegPerRad}}},
+            {"metrics",
+             {{"hysteresis", r.hysteresis},
+              {"loop_width_deg", r.loopWidth * kDegPerRad},
+              {"settled", r.settled},
+              {"loss_of_control", lossJson(r.lossOfControl)},
+              {"hold_time_prime", r.holdTimePrime},
+              {"verdict", enumName(kVerdictNames, r.verdict)}}},
             {"points", pts},
             {"integrator", statsJson(r.simulation)}};
   return j.dump(2) + "\n";
@@ -220,6 +245,9 @@ std::string stabilityJson(const eom::VehicleModel& model, const HorizontalStabil
         {"heave_neutral_point_aft_of_nose_m", model.set().reference.originAftOfNose - v.leverHeave * model.length()},
         {"roots_prime", {cplxJson(v.roots[0]), cplxJson(v.roots[1]), cplxJson(v.roots[2])}},
         {"critical_speed_m_s", opt(v.criticalSpeed)},
+        {"static_critical_speed_m_s", opt(v.staticCriticalSpeed)},
+        {"minimum_stable_speed_m_s", opt(v.minimumStableSpeed)},
+        {"stable_with_bg_at_some_speed", v.stableAtSomeSpeed},
         {"stern_plane_reversal_speed_m_s", opt(v.reversalSpeed)}}},
       {"linearised_6dof", {{"speed_m_s", lin.speed}, {"states", "u v w p q r phi theta"}, {"eigenvalues", eig}}}};
   return j.dump(2) + "\n";
@@ -236,6 +264,7 @@ std::string turningCircleSummary(const eom::VehicleModel& model, const TurningCi
   s += fmt::format("Turning circle: {} ({}), U0 = {:.3f} m/s, rudder {:+.1f} deg, depth keeping {}\n",
                    model.set().vehicleName, model.set().configuration, o.speed, m.rudder * kDegPerRad,
                    o.depthKeeping.enabled ? "on" : "off (planes fixed)");
+  s += lossLine(r.lossOfControl, "turning circle");
   s += fmt::format("  turn to {}; positions of the body origin ({:.3f} m aft of the nose), L = {:.3f} m ({})\n",
                    m.turnDirection > 0 ? "starboard" : "port", model.set().reference.originAftOfNose, L,
                    model.set().reference.lengthName);
@@ -264,6 +293,7 @@ std::string zigzagSummary(const ZigzagResult& r) {
   std::string s =
       fmt::format("{} zig-zag {:.0f}/{:.0f} ({} / {})\n", h ? "Horizontal" : "Vertical", m.deflection * kDegPerRad,
                   m.switchAngle * kDegPerRad, h ? "rudder" : "stern planes", h ? "heading" : "pitch");
+  s += lossLine(r.lossOfControl, "zig-zag");
   if (m.initialTurningTime) s += fmt::format("  initial turning time t_a  {:.2f} s\n", *m.initialTurningTime);
   if (m.period) s += fmt::format("  period (1st to 3rd execute) {:.2f} s\n", *m.period);
   for (std::size_t i = 0; i < m.overshootAngles.size(); ++i)
@@ -282,9 +312,14 @@ std::string pullOutSummary(const PullOutResult& r) {
       "  residual after release    {:+.4f} / {:+.4f} deg/s\n  {}\n",
       m.rudder * kDegPerRad, m.yawRateBefore[0] * kDegPerRad, m.yawRateBefore[1] * kDegPerRad,
       m.residualYawRate[0] * kDegPerRad, m.residualYawRate[1] * kDegPerRad,
-      m.stable
-          ? "residual yaw rates vanish: straight-line stable"
-          : "residual yaw rates remain: straight-line UNSTABLE (the boat keeps turning with the rudder amidships)");
+      r.lossOfControl.lost           ? lossLine(r.lossOfControl, "pull-out").substr(2)
+      : m.verdict == Verdict::Stable ? std::string("residual yaw rates vanish: straight-line stable")
+      : m.verdict == Verdict::Unstable
+          ? std::string("residual yaw rates remain: straight-line UNSTABLE (the boat keeps turning with the rudder "
+                        "amidships)")
+          : fmt::format("no verdict: the yaw rate is still changing at the end of the release (t U/L = {:.1f}); "
+                        "lengthen --release-time",
+                        m.releaseTimePrime));
 }
 
 std::string spiralSummary(const SpiralResult& r) {
@@ -298,9 +333,16 @@ std::string spiralSummary(const SpiralResult& r) {
   auto cell = [](double r) { return std::isnan(r) ? fmt::format("{:>12}", "-") : fmt::format("{:+12.4f}", r); };
   for (const auto& [k, v] : rows)
     s += fmt::format("  {:+8.2f}    {}    {}\n", k / 100.0, cell(v.first), cell(v.second));
-  s += r.hysteresis
-           ? fmt::format("  hysteresis loop {:.1f} deg wide: straight-line UNSTABLE\n", r.loopWidth * kDegPerRad)
-           : std::string("  no hysteresis loop: straight-line stable\n");
+  if (r.lossOfControl.lost)
+    s += lossLine(r.lossOfControl, "spiral");
+  else if (!r.settled)
+    s +=
+        fmt::format("  no verdict: the yaw rate had not settled in every hold (hold t U/L = {:.1f}); lengthen --hold\n",
+                    r.holdTimePrime);
+  else
+    s += r.hysteresis
+             ? fmt::format("  hysteresis loop {:.1f} deg wide: straight-line UNSTABLE\n", r.loopWidth * kDegPerRad)
+             : std::string("  no hysteresis loop: straight-line stable\n");
   return s;
 }
 
@@ -317,8 +359,23 @@ std::string stabilitySummary(const eom::VehicleModel& model, const HorizontalSta
                    v.leverPitch);
   s += fmt::format("    at U = {:.3f} m/s with BG: M'theta = {:+.3e}, roots s' = {}, {}, {}  ({})\n", v.speed, v.Mtheta,
                    cplx(v.roots[0]), cplx(v.roots[1]), cplx(v.roots[2]), v.stable ? "stable" : "UNSTABLE");
-  if (v.criticalSpeed)
-    s += fmt::format("    BG makes the vertical plane stable (a1 > 0) below U* = {:.3f} m/s\n", *v.criticalSpeed);
+  // The verdict with BG over all speeds, by the full Routh–Hurwitz conditions (stability.hpp).
+  if (v.criticalSpeed && v.minimumStableSpeed)
+    s += fmt::format("    BG keeps the vertical plane stable only between {:.3f} and {:.3f} m/s (Routh-Hurwitz)\n",
+                     *v.minimumStableSpeed, *v.criticalSpeed);
+  else if (v.criticalSpeed)
+    s += fmt::format(
+        "    BG keeps the vertical plane stable below U* = {:.3f} m/s (Routh-Hurwitz: a1 > 0 and a2 a1 > a3 a0)\n",
+        *v.criticalSpeed);
+  else if (v.minimumStableSpeed)
+    s +=
+        fmt::format("    BG keeps the vertical plane stable above {:.3f} m/s (Routh-Hurwitz)\n", *v.minimumStableSpeed);
+  else if (v.stableAtSomeSpeed)
+    s += "    BG keeps the vertical plane stable at every speed\n";
+  else if (v.a3 > 0 && model.set().mass.cg[2] > model.set().mass.cb[2])
+    s += "    BG does not make the vertical plane stable at any speed (Routh-Hurwitz)\n";
+  if (v.staticCriticalSpeed && (!v.criticalSpeed || std::abs(*v.staticCriticalSpeed - *v.criticalSpeed) > 1e-9))
+    s += fmt::format("    (the static condition a1 > 0 alone would hold below {:.3f} m/s)\n", *v.staticCriticalSpeed);
   if (v.reversalSpeed) s += fmt::format("    stern-plane reversal speed U_c = {:.3f} m/s\n", *v.reversalSpeed);
   s += fmt::format("  linearised 6-DoF at U = {:.3f} m/s, eigenvalues (1/s; prime x L/U; share horizontal/vertical):\n",
                    lin.speed);

@@ -1,6 +1,8 @@
 #include "manta/maneuvers/stability.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unsupported/Eigen/Polynomials>
 
 #include "manta/coefficients/conversions.hpp"
@@ -80,9 +82,35 @@ VerticalStability verticalStability(const co::CoefficientSet& s, double U) {
     solver.compute(poly);
     for (int i = 0; i < 3; ++i) v.roots[i] = solver.roots()[i];
   }
-  if (v.Gv < 0 && BGW > 0) {
-    const double denom = 0.5 * rho * std::pow(L, 3) * Zw * (Mq - b.mxG) * (-v.Gv);
-    if (denom > 0) v.criticalSpeed = std::sqrt(BGW * (b.m - Zwd) / denom);
+  // Speeds at which BG keeps the plane stable. With x = 1/U², M'_θ = −K x (K = (z_G W − z_B B) /
+  // (ρ/2 L³)), so a1 = A1 + K x (m' − Z'ẇ), a0 = −K x Z'w and the oscillatory Routh–Hurwitz term
+  // a2 a1 − a3 a0 = a2 A1 + K x [a2 (m' − Z'ẇ) + a3 Z'w] are all linear in x: each condition holds
+  // on a half-line of x, and their intersection is the stable range of speeds (a3, a2 do not
+  // depend on U).
+  if (BGW > 0 && v.a3 > 0) {
+    const double K = BGW / (0.5 * rho * std::pow(L, 3));
+    const double A1 = Zw * (Mq - b.mxG) - Mw * (Zq + b.m);
+    double xLo = 0, xHi = std::numeric_limits<double>::infinity();
+    bool possible = v.a2 > 0;
+    // c0 + c1 x > 0 for x in [0, ∞): narrows [xLo, xHi].
+    auto require = [&](double c0, double c1) {
+      if (c1 > 0)
+        xLo = std::max(xLo, -c0 / c1);
+      else if (c1 < 0)
+        xHi = std::min(xHi, -c0 / c1);
+      else if (!(c0 > 0))
+        possible = false;
+    };
+    require(A1, K * (b.m - Zwd));                              // a1 > 0
+    require(0, -K * Zw);                                       // a0 > 0 (x > 0)
+    require(v.a2 * A1, K * (v.a2 * (b.m - Zwd) + v.a3 * Zw));  // a2 a1 > a3 a0
+    if (possible && xLo < xHi) {
+      v.stableAtSomeSpeed = true;
+      if (xLo > 0) v.criticalSpeed = 1 / std::sqrt(xLo);  // stable below U*
+      if (std::isfinite(xHi)) v.minimumStableSpeed = 1 / std::sqrt(xHi);
+    }
+    // The classical static limit (a1 = 0 alone), for comparison with the literature.
+    if (A1 < 0) v.staticCriticalSpeed = std::sqrt(K * (b.m - Zwd) / -A1);
   }
   const double cross = Mw * Zds - Mds * Zw;
   if (BGW > 0 && cross != 0) {

@@ -118,27 +118,48 @@ bool runCase(const Case& c, const MessageHandler& messages) {
   reportMissing(model, messages);
   const auto& o = c.options;
   auto say = [&](const std::string& text) { notify(messages, MessageLevel::Info, text); };
+  // A failed integration yields no metrics and no verdict, and leaves earlier outputs untouched.
+  auto failed = [&](const eom::SimulationResult& sim) {
+    if (sim.status.ok()) return false;
+    notify(messages, MessageLevel::Warning,
+           fmt::format("manta: the integration failed at t = {:.3f} s ({}); no metrics, no verdict{}",
+                       sim.status.timeReached, sim.status.message,
+                       c.outDir.empty() ? "" : "; the outputs in " + c.outDir.string() + " are left as they were"));
+    notify(messages, MessageLevel::Info, mv::integratorSummary(sim));
+    return true;
+  };
+  // A run that left the control envelope is written (it is the record of what happened) but ends
+  // the command with a failure status.
+  auto lost = [&](const mv::LossOfControl& l) {
+    if (l.lost)
+      notify(messages, MessageLevel::Warning,
+             fmt::format("manta: loss of control at t = {:.1f} s: {}", l.time, l.what));
+    return l.lost;
+  };
   switch (c.type) {
     case ManeuverType::Turn: {
       auto r = mv::turningCircle(model, radians(c.rudderDeg), o);
+      if (failed(r.simulation)) return false;
       say(mv::turningCircleSummary(model, r, o) + mv::integratorSummary(r.simulation));
       const std::string csv = mv::timeSeriesCsv(r.simulation);
       writeOutputs(c.outDir, "turning_circle", mv::turningCircleJson(model, r, o), &csv, messages);
-      return r.simulation.status.ok();
+      return !lost(r.lossOfControl);
     }
     case ManeuverType::Zigzag:
     case ManeuverType::VerticalZigzag: {
       const bool horizontal = c.type == ManeuverType::Zigzag;
       const auto plane = horizontal ? mv::ZigzagPlane::Horizontal : mv::ZigzagPlane::Vertical;
       auto r = mv::zigzag(model, plane, radians(c.rudderDeg), radians(c.switchDeg), c.executes, o);
+      if (failed(r.simulation)) return false;
       say(mv::zigzagSummary(r) + mv::integratorSummary(r.simulation));
       const std::string csv = mv::timeSeriesCsv(r.simulation);
       writeOutputs(c.outDir, std::string(enumName(kManeuverTypeNames, c.type)), mv::zigzagJson(model, r, o), &csv,
                    messages);
-      return r.simulation.status.ok();
+      return !lost(r.lossOfControl);
     }
     case ManeuverType::PullOut: {
       auto r = mv::pullOut(model, radians(c.rudderDeg), c.turnTime, c.releaseTime, o);
+      if (failed(r.simulation[0]) || failed(r.simulation[1])) return false;
       say(mv::pullOutSummary(r));
       writeOutputs(c.outDir, "pullout", mv::pullOutJson(model, r, o), nullptr, messages);
       if (!c.outDir.empty()) {
@@ -149,9 +170,10 @@ bool runCase(const Case& c, const MessageHandler& messages) {
     }
     case ManeuverType::Spiral: {
       auto r = mv::spiral(model, radians(std::abs(c.rudderDeg)), radians(c.stepDeg), c.holdTime, o);
+      if (failed(r.simulation)) return false;
       say(mv::spiralSummary(r) + mv::integratorSummary(r.simulation));
       writeOutputs(c.outDir, "spiral", mv::spiralJson(model, r, o), nullptr, messages);
-      return r.simulation.status.ok();
+      return !lost(r.lossOfControl);
     }
     case ManeuverType::Stability: {
       const auto h = mv::horizontalStability(set);

@@ -49,10 +49,47 @@ TEST(Stability, VerticalCubicAndCriticalSpeeds) {
   v = verticalStability(t, t.reference.speed);
   ASSERT_TRUE(v.reversalSpeed);
   EXPECT_TRUE(relNear(*v.reversalSpeed * *v.reversalSpeed, 1.1221 * t.reference.g * BG, 2e-4));
+  // The static limit: a1 vanishes at the classical U*.
+  ASSERT_TRUE(v.staticCriticalSpeed);
+  EXPECT_NEAR(verticalStability(t, *v.staticCriticalSpeed).a1, 0.0, 1e-12);
+  EXPECT_GT(verticalStability(t, 0.9 * *v.staticCriticalSpeed).a1, 0.0);
+  EXPECT_LT(verticalStability(t, 1.1 * *v.staticCriticalSpeed).a1, 0.0);
+  // The verdict's limit is lower: the oscillatory condition a2 a1 > a3 a0 fails first (a complex
+  // pair crosses into the right half plane while a1 is still positive), at 1.282 m/s.
   ASSERT_TRUE(v.criticalSpeed);
-  EXPECT_NEAR(verticalStability(t, *v.criticalSpeed).a1, 0.0, 1e-12);
-  EXPECT_GT(verticalStability(t, 0.9 * *v.criticalSpeed).a1, 0.0);
-  EXPECT_LT(verticalStability(t, 1.1 * *v.criticalSpeed).a1, 0.0);
+  EXPECT_LT(*v.criticalSpeed, *v.staticCriticalSpeed);
+  EXPECT_NEAR(*v.criticalSpeed, 1.282, 5e-4);
+  const auto at = verticalStability(t, *v.criticalSpeed);
+  EXPECT_NEAR(at.a2 * at.a1 - at.a3 * at.a0, 0.0, 1e-12 * at.a2 * at.a1);
+  EXPECT_GT(at.a1, 0.0);
+  EXPECT_TRUE(verticalStability(t, 0.99 * *v.criticalSpeed).stable);
+  EXPECT_FALSE(verticalStability(t, 1.01 * *v.criticalSpeed).stable);
+  EXPECT_FALSE(v.minimumStableSpeed);
+}
+
+// The vertical verdict agrees everywhere with the roots it summarises: swept over speed, the
+// Routh–Hurwitz verdict, the cubic's roots and the 6-DoF model's heave–pitch eigenvalues say the
+// same (the 6-DoF model couples surge and the horizontal plane in, hence a margin of 2 % around U*).
+TEST(Stability, VerticalVerdictAgreesWithTheEigenvaluesAtEverySpeed) {
+  const auto s = manta::test::suboff();
+  const manta::eom::VehicleModel model(s);
+  const double Ustar = *verticalStability(s, s.reference.speed).criticalSpeed;
+  int checked = 0;
+  for (double U = 0.2; U <= 6.0; U += 0.05) {
+    const auto v = verticalStability(s, U);
+    bool rootsStable = true;
+    for (const auto& r : v.roots) rootsStable = rootsStable && r.real() < 0;
+    EXPECT_EQ(v.stable, rootsStable) << "U = " << U;
+    EXPECT_EQ(v.stable, U < Ustar) << "U = " << U;
+    if (std::abs(U - Ustar) < 0.02 * Ustar) continue;
+    const auto lin = linearise(model, U);
+    bool eigenStable = true;
+    for (std::size_t i = 0; i < lin.eigenvalues.size(); ++i)
+      if (lin.verticalShare[i] > 0.5) eigenStable = eigenStable && lin.eigenvalues[i].real() < 0;
+    EXPECT_EQ(v.stable, eigenStable) << "U = " << U;
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
 }
 
 TEST(Stability, NpsIsStableInBothPlanes) {

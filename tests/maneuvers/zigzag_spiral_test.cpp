@@ -91,3 +91,49 @@ TEST(Zigzag, VerticalInPitch) {
   ASSERT_GE(m.depthOvershoots.size(), 1u);
   for (double a : m.overshootAngles) EXPECT_GT(a, 0.0);
 }
+
+// Verdicts are judged in the vehicle's own time scale: NPS AUV II (G_h = +0.81) at 0.1 m/s has not
+// settled after the default 300 s release or 120 s holds (5.7 and 2.3 L/U), which is said as no
+// verdict rather than a false UNSTABLE; with times scaled by L/U it is stable, and Roddy's SUBOFF
+// (G_h < 0) stays unstable.
+TEST(Verdicts, PullOutAndSpiralJudgeInTheVehiclesTimeScale) {
+  using namespace manta::maneuvers;
+  const manta::eom::VehicleModel nps(manta::test::nps());
+  ManeuverOptions slow;
+  slow.speed = 0.1;
+  const double rad = manta::kRadPerDeg;
+  EXPECT_EQ(pullOut(nps, 20 * rad, 300, 300, slow).metrics.verdict, Verdict::Undetermined);
+  const double T = 60 * nps.length() / slow.speed;  // 60 L/U
+  const auto settled = pullOut(nps, 20 * rad, T, T, slow);
+  EXPECT_EQ(settled.metrics.verdict, Verdict::Stable);
+  EXPECT_NEAR(settled.metrics.releaseTimePrime, 60, 1e-9);
+  const auto spiralSlow = spiral(nps, 10 * rad, 5 * rad, 120, slow);
+  EXPECT_FALSE(spiralSlow.settled);
+  EXPECT_EQ(spiralSlow.verdict, Verdict::Undetermined);
+  EXPECT_EQ(spiral(nps, 10 * rad, 5 * rad, T, slow).verdict, Verdict::Stable);
+  const manta::eom::VehicleModel suboff(manta::test::suboff());
+  ManeuverOptions o;
+  o.speed = 3.3439;
+  EXPECT_EQ(pullOut(suboff, 20 * rad, 300, 300, o).metrics.verdict, Verdict::Unstable);
+  EXPECT_EQ(spiral(suboff, 20 * rad, 2 * rad, 120, o).verdict, Verdict::Unstable);
+}
+
+// A run past the control envelope is a loss of control, not a maneuver: the shipped SUBOFF set
+// rolls over in a 20° turn at 20 m/s; at its test speed it does not.
+TEST(Verdicts, CapsizeIsALossOfControl) {
+  using namespace manta::maneuvers;
+  const manta::eom::VehicleModel suboff(manta::test::suboff());
+  ManeuverOptions o;
+  o.speed = 20;
+  o.duration = 60;
+  const auto fast = turningCircle(suboff, 20 * manta::kRadPerDeg, o);
+  ASSERT_TRUE(fast.lossOfControl.lost);
+  EXPECT_NE(fast.lossOfControl.what.find("heel"), std::string::npos);
+  bool beyond = false;
+  for (const auto& s : fast.simulation.samples)
+    if (s.t <= fast.lossOfControl.time) beyond = std::abs(s.x[manta::eom::idx::phi]) > o.envelope.maxHeel;
+  EXPECT_TRUE(beyond);  // the first sample past the bound, not an earlier one
+  o.speed = 3.3439;
+  o.duration = 600;
+  EXPECT_FALSE(turningCircle(suboff, 20 * manta::kRadPerDeg, o).lossOfControl.lost);
+}

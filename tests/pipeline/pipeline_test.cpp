@@ -7,7 +7,9 @@
 
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/captive_run.hpp"
+#include "manta/common/files.hpp"
 #include "manta/pipeline/campaign.hpp"
+#include "manta/pipeline/maneuver_case.hpp"
 #include "manta/pipeline/run.hpp"
 #include "test_support.hpp"
 
@@ -161,4 +163,29 @@ TEST(Pipeline, RunReturnsASummaryAndReportsThroughTheHandler) {
   o.outDir = out / "no_tail_wake";
   o.database = out / "manta.db";
   EXPECT_EQ(run(o).batch.served, 0);
+}
+
+// A failed integration yields no metrics and no verdict and leaves the outputs of an earlier run
+// as they were (the command exits 1 and says why).
+TEST(Pipeline, AFailedIntegrationLeavesEarlierOutputsAlone) {
+  const auto out = std::filesystem::path(testing::TempDir()) / "failed_case";
+  std::filesystem::remove_all(out);
+  Case c;
+  c.coefficientSet = manta::test::sourcePath("data/vehicles/nps_auv2.json");
+  c.options.speed = 1.885;
+  c.outDir = out;
+  for (auto type : {ManeuverType::Turn, ManeuverType::PullOut}) {
+    c.type = type;
+    c.options.integrator.maxSteps = 200000;
+    ASSERT_TRUE(runCase(c));
+    const auto file = out / (type == ManeuverType::Turn ? "turning_circle.json" : "pullout.json");
+    const std::string before = readTextFile(file);
+    c.options.integrator.maxSteps = 2;  // CVODE gives up within the first output interval
+    std::string warnings;
+    EXPECT_FALSE(runCase(c, [&](const Message& m) {
+      if (m.level == MessageLevel::Warning) warnings += m.text;
+    }));
+    EXPECT_NE(warnings.find("the integration failed"), std::string::npos);
+    EXPECT_EQ(readTextFile(file), before);
+  }
 }

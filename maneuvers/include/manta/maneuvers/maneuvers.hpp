@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "manta/common/enum_names.hpp"
 #include "manta/eom/simulator.hpp"
 
 namespace manta::maneuvers {
@@ -25,6 +26,25 @@ struct DepthKeeping {
   double kZ = 0.5;      ///< [rad per unit depth error / L]
 };
 
+/// The attitudes and depth excursion beyond which a run is a loss of control, not a maneuver: the
+/// boat has capsized, stood on its nose or tail, or run away in depth (the coefficients of a
+/// maneuvering model describe moderate attitudes, and its metrics mean nothing past them).
+struct ControlEnvelope {
+  double maxHeel = 1.0471975511965976;   ///< |φ| [rad] (60°)
+  double maxPitch = 0.7853981633974483;  ///< |θ| [rad] (45°)
+  /// Depth runaway: a depth change of more than this many L within a track of `depthTrack` L
+  /// (a mean path angle beyond about 11°; a slow drift over a long run is not a runaway).
+  double maxDepthChange = 2.0;  ///< [L]
+  double depthTrack = 10.0;     ///< [L]
+};
+
+/// Where a run left the envelope, if it did.
+struct LossOfControl {
+  bool lost = false;
+  double time = 0;   ///< first sample outside the envelope [s]
+  std::string what;  ///< e.g. "heel -61.2 deg beyond ±60 deg"
+};
+
 struct ManeuverOptions {
   double speed = 0;             ///< approach speed U0 [m/s]
   double duration = 600;        ///< simulated time after execute [s]
@@ -32,6 +52,7 @@ struct ManeuverOptions {
   double sampleInterval = 0.5;  ///< output interval [s]
   DepthKeeping depthKeeping;
   eom::IntegratorOptions integrator;
+  ControlEnvelope envelope;
   /// Throws std::invalid_argument naming the option.
   void validate(const eom::VehicleModel& model) const;
 };
@@ -58,7 +79,11 @@ struct TurningCircleMetrics {
 struct ManeuverResult {
   eom::SimulationResult simulation;
   std::vector<std::string> warnings;
+  LossOfControl lossOfControl;
 };
+
+/// The first sample of a run outside the envelope.
+LossOfControl lossOfControl(const eom::SimulationResult& sim, double length, const ControlEnvelope& envelope);
 
 struct TurningCircleResult : ManeuverResult {
   TurningCircleMetrics metrics;
@@ -84,16 +109,33 @@ struct ZigzagResult : ManeuverResult {
 ZigzagResult zigzag(const eom::VehicleModel& model, ZigzagPlane plane, double deflection, double switchAngle,
                     int executes, const ManeuverOptions& options);
 
+/// What a maneuver says about straight-line stability: a verdict only when the runs settled
+/// (judged on the yaw rate's own change, so in the vehicle's time scale L/U, not in seconds).
+enum class Verdict {
+  Stable,
+  Unstable,
+  Undetermined,  ///< the runs had not settled by their end (lengthen them), or an integration failed
+};
+inline constexpr EnumName<Verdict> kVerdictNames[] = {
+    {Verdict::Stable, "stable"}, {Verdict::Unstable, "unstable"}, {Verdict::Undetermined, "undetermined"}};
+
 /// Pull-out: steady turn at ±δr for `turnTime`, rudder to zero for `releaseTime`.
 struct PullOutMetrics {
   double rudder = 0;
   double yawRateBefore[2] = {0, 0};    ///< steady r before release, from +δr and −δr starts [rad/s]
   double residualYawRate[2] = {0, 0};  ///< mean r over the last 10 % after release [rad/s]
-  bool stable = false;                 ///< both residuals below 1 % of the turn's rate
+  /// Stable: both residuals below 1 % of the turn's rate. Unstable: a residual of at least that
+  /// which has stopped changing (its mean over the last 10 % of the release within 2 % of the 10 %
+  /// before). Otherwise undetermined: the yaw rate is still decaying (the release lasted
+  /// `releaseTimePrime` = t U/L; lengthen it) — or an integration failed.
+  Verdict verdict = Verdict::Undetermined;
+  bool stable = false;          ///< verdict == Stable
+  double releaseTimePrime = 0;  ///< release time × U / L [-]
 };
 struct PullOutResult {
   PullOutMetrics metrics;
   eom::SimulationResult simulation[2];
+  LossOfControl lossOfControl;  ///< of either run (then no verdict)
 };
 PullOutResult pullOut(const eom::VehicleModel& model, double rudder, double turnTime, double releaseTime,
                       const ManeuverOptions& options);
@@ -106,12 +148,20 @@ struct SpiralPoint {
   double yawRatePrime = 0;  ///< r L / U
   double speed = 0;         ///< [m/s]
   int branch = 0;           ///< -1 going down (from +δmax), +1 going up
+  bool steady = false;      ///< the yaw rate had settled by the end of the hold (SpiralResult::settled)
 };
 struct SpiralResult {
   std::vector<SpiralPoint> points;
   double loopWidth = 0;     ///< rudder range over which the two branches differ in sign of r [rad]
   bool hysteresis = false;  ///< a loop exists (directional instability)
+  /// Every hold reached its steady yaw rate: r′ over the last eighth of the hold within 0.005 of
+  /// the eighth before. Without that the loop (or its absence) says nothing: the verdict is then
+  /// undetermined (lengthen the hold; `holdTimePrime` = hold × U / L).
+  bool settled = false;
+  double holdTimePrime = 0;
+  Verdict verdict = Verdict::Undetermined;
   eom::SimulationResult simulation;
+  LossOfControl lossOfControl;  ///< (then no verdict)
 };
 SpiralResult spiral(const eom::VehicleModel& model, double maxRudder, double step, double holdTime,
                     const ManeuverOptions& options);

@@ -34,8 +34,16 @@ struct VerticalStability {
   double leverPitch = 0;                  ///< l'_q = -(M'q - m'x'G) / (Z'q + m') [-]
   double Mtheta = 0;                      ///< M'_θ = -(zG W - zB B) / ((rho/2) L^3 U^2) [-]
   std::complex<double> roots[3];
-  bool stable = false;                  ///< Routh–Hurwitz at this speed
-  std::optional<double> criticalSpeed;  ///< U* below which a1 > 0 with BG (only when G_v < 0) [m/s]
+  bool stable = false;  ///< Routh–Hurwitz at this speed
+  /// U* below which BG keeps the plane stable by the full Routh–Hurwitz conditions (a1 > 0, a0 > 0
+  /// and the oscillatory one a2 a1 > a3 a0), above which it is unstable [m/s]; empty when no such
+  /// upper limit exists.
+  std::optional<double> criticalSpeed;
+  /// The static limit alone (a1 = 0; the classical U* formula, only when the hydrodynamic a1 < 0) [m/s].
+  std::optional<double> staticCriticalSpeed;
+  /// The lowest stable speed when the plane is stable only above it [m/s].
+  std::optional<double> minimumStableSpeed;
+  bool stableAtSomeSpeed = false;       ///< BG makes the plane stable in some range of speeds
   std::optional<double> reversalSpeed;  ///< stern-plane reversal speed U_c [m/s]
   double speed = 0;                     ///< U used [m/s]
 };
