@@ -166,7 +166,7 @@ void addCaptiveCommand(CLI::App& app, Commands& commands) {
   auto a = std::make_shared<Args>();
   auto* cap = app.add_subcommand("captive", "virtual captive tests (seed matrix): embedded panel solver or OpenFOAM");
   cap->add_option("VEHICLE", a->file, "vehicle TOML file")->required()->check(CLI::ExistingFile);
-  cap->add_option("--panels", a->panels, "target panel count (default: the file's [mesh])");
+  cap->add_option("--panels", a->panels, "target panel count (default: the file's [mesh])")->check(PanelCount);
   cap->add_option("--out", a->out, "folder for captive.csv (rows written as they finish) and added_mass.json");
   cap->add_option("--deflection", a->deflection,
                   "control deflections: linearised (turned normals, one matrix) or geometry (re-meshed)")
@@ -186,7 +186,8 @@ void addCaptiveCommand(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember({"coarse", "medium", "fine"}));
   cap->add_option("--np", a->np, "openfoam: MPI ranks per case")->check(CLI::PositiveNumber);
   cap->add_option("--iterations", a->iterations, "openfoam: SIMPLE iterations per run")->check(CLI::Range(10, 1000000));
-  cap->add_option("--stl-panels", a->stlPanels, "openfoam: panels of the vehicle STL given to snappyHexMesh");
+  cap->add_option("--stl-panels", a->stlPanels, "openfoam: panels of the vehicle STL given to snappyHexMesh")
+      ->check(CLI::Range(50, 2000000));
   cap->add_option("--work", a->work, "openfoam: campaign folder for the cases (default: <out>/openfoam)");
   cap->add_flag("--laminar", a->laminar, "openfoam: laminar flow (no turbulence model)");
   cap->add_flag("--prepare-only", a->prepare, "openfoam: write the cases and their Allrun scripts, run nothing");

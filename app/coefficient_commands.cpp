@@ -27,9 +27,9 @@ void addConvert(CLI::App& app, Commands& commands) {
   auto a = std::make_shared<Args>();
   auto* sub = app.add_subcommand("convert", "express a coefficient set on another reference length and/or origin");
   sub->add_option("SET", a->set, "coefficient-set JSON file")->required()->check(CLI::ExistingFile);
-  sub->add_option("--length", a->length, "new reference length [m]");
+  sub->add_option("--length", a->length, "new reference length [m]")->check(Positive);
   sub->add_option("--length-name", a->lengthName, "label of the new length (L_OA, L_BP, ...)");
-  sub->add_option("--origin", a->origin, "new moment origin, distance aft of the nose [m]");
+  sub->add_option("--origin", a->origin, "new moment origin, distance aft of the nose [m]")->check(Finite);
   sub->add_option("--out", a->out, "output JSON file")->required();
   commands.push_back({sub, [a] {
                         co::CoefficientSet s = co::readCoefficientSet(a->set);
@@ -86,7 +86,9 @@ void addFit(CLI::App& app, Commands& commands) {
   sub->add_option("FORCES", a->csv, "captive-test CSV (manta captive's captive.csv, or measured data in its columns)")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("--length", a->length, "reference length L of the table's prime system [m]")->required();
+  sub->add_option("--length", a->length, "reference length L of the table's prime system [m]")
+      ->required()
+      ->check(Positive);
   sub->add_option("--reference", a->reference, "coefficient set to compare with (converted to --length)")
       ->check(CLI::ExistingFile);
   sub->add_flag("--robust", a->robust, "Huber loss (for noisy data: OpenFOAM runs, tank data)");
@@ -139,7 +141,9 @@ void addCoefficients(CLI::App& app, Commands& commands) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--out", a->out, "coefficient-set JSON file to write")->required();
-  sub->add_option("--panels", a->panels, "panel count the runs were made with")->capture_default_str();
+  sub->add_option("--panels", a->panels, "panel count the runs were made with")
+      ->check(PanelCount)
+      ->capture_default_str();
   addWithout(sub, a->without);
   commands.push_back(
       {sub, [a] {

@@ -30,6 +30,13 @@ void addPipelineCommands(CLI::App& app, Commands& commands);     ///< run, repor
 /// updates in place, warnings on stderr.
 MessageHandler consoleMessages();
 
+/// A number that is finite (CLI11's range checks let NaN through); compose with a range: Finite & Range.
+extern const CLI::Validator Finite;
+/// A finite, positive number; a finite number not below 0.
+extern const CLI::Validator Positive, NonNegative;
+/// Target panel counts a run can hold in memory (a dense solver: 8 N² bytes per matrix).
+extern const CLI::Validator PanelCount;
+
 /// --without a,b,…: the embedded solver's viscous corrections to switch off.
 void addWithout(CLI::App* sub, std::vector<std::string>& without);
 

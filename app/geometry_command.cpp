@@ -72,13 +72,16 @@ void addGeometryCommand(CLI::App& app, Commands& commands) {
   auto a = std::make_shared<Args>();
   auto* geo = app.add_subcommand("geometry", "mesh a vehicle: STL, panel statistics, hydrostatics, three-view drawing");
   geo->add_option("VEHICLE", a->file, "vehicle TOML file")->required()->check(CLI::ExistingFile);
-  geo->add_option("--panels", a->panels, "target panel count (default: the file's [mesh] resolution)");
+  geo->add_option("--panels", a->panels, "target panel count (default: the file's [mesh] resolution)")
+      ->check(CLI::Range(50, 2000000));
   geo->add_option("--stl", a->stl, "write a triangulated STL [m]");
   geo->add_flag("--binary", a->binary, "binary STL (default ASCII with one named solid per part)");
   geo->add_option("--svg", a->svg, "write a three-view drawing (SVG)");
   geo->add_option("--json", a->json, "write hydrostatics and mesh statistics (JSON)");
   geo->add_option("--sections", a->sections, "write the cross-flow sectional widths h(s), b(s) (CSV)");
-  geo->add_option("--strips", a->strips, "number of equal strips for --sections")->capture_default_str();
+  geo->add_option("--strips", a->strips, "number of equal strips for --sections")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   commands.push_back(
       {geo,
        [a] { return runGeometry(a->file, a->panels, a->stl, a->binary, a->svg, a->json, a->sections, a->strips); }});

@@ -15,7 +15,13 @@ int main(int argc, char** argv) {
   manta::app::addGeometryCommand(app, commands);
   manta::app::addCaptiveCommand(app, commands);
   manta::app::addPipelineCommands(app, commands);
-  CLI11_PARSE(app, argc, argv);
+  // A malformed or out-of-range argument is bad input like any other: exit status 2 (CLI11's own
+  // codes would be 100–110); --help exits 0.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   try {
     for (const auto& c : commands)
       if (*c.sub) return c.run();

@@ -29,13 +29,19 @@ struct ManeuverArgs {
 
 void addCommon(CLI::App* sub, ManeuverArgs& a) {
   sub->add_option("SET", a.set, "coefficient-set JSON file")->required()->check(CLI::ExistingFile);
-  sub->add_option("--speed", a.speed, "approach speed U0 [m/s] (default: the set's reference speed)");
+  sub->add_option("--speed", a.speed, "approach speed U0 [m/s] (default: the set's reference speed)")->check(Positive);
   sub->add_option("--out", a.out, "folder for the CSV/JSON outputs");
-  sub->add_option("--duration", a.duration, "simulated time after execute [s]")->capture_default_str();
-  sub->add_option("--approach", a.approach, "straight approach before execute [s]")->capture_default_str();
-  sub->add_option("--sample", a.sample, "output interval [s]")->capture_default_str();
-  sub->add_option("--rtol", a.rtol, "CVODE relative tolerance")->capture_default_str();
-  sub->add_option("--atol", a.atol, "CVODE absolute tolerance (scaled per state)")->capture_default_str();
+  sub->add_option("--duration", a.duration, "simulated time after execute [s]")->check(Positive)->capture_default_str();
+  sub->add_option("--approach", a.approach, "straight approach before execute [s]")
+      ->check(NonNegative)
+      ->capture_default_str();
+  sub->add_option("--sample", a.sample, "output interval [s]")->check(Positive)->capture_default_str();
+  sub->add_option("--rtol", a.rtol, "CVODE relative tolerance")
+      ->check(Finite & CLI::Range(1e-14, 0.1))
+      ->capture_default_str();
+  sub->add_option("--atol", a.atol, "CVODE absolute tolerance (scaled per state)")
+      ->check(Positive)
+      ->capture_default_str();
   sub->add_option("--method", a.method, "integrator: bdf (dense Newton) or adams (fixed point)")
       ->check(CLI::IsMember(enumNames(eom::kIntegrationMethodNames)))
       ->capture_default_str();
@@ -83,15 +89,23 @@ void addManeuverCommands(CLI::App& app, Commands& commands) {
   {
     auto [sub, a] = add("turn", "turning circle: advance, transfer, tactical and steady diameter, ...",
                         [](const ManeuverArgs&) { return ManeuverType::Turn; });
-    sub->add_option("--rudder", a->rudder, "rudder angle [deg], + = trailing edge to port")->capture_default_str();
+    sub->add_option("--rudder", a->rudder, "rudder angle [deg], + = trailing edge to port")
+        ->check(Finite & CLI::Range(-90.0, 90.0))
+        ->capture_default_str();
   }
   {
     auto [sub, a] = add("zigzag", "zig-zag maneuver (horizontal δr/ψ or vertical δs/θ)", [](const ManeuverArgs& x) {
       return x.plane == "horizontal" ? ManeuverType::Zigzag : ManeuverType::VerticalZigzag;
     });
-    sub->add_option("--rudder,--deflection", a->rudder, "deflection [deg]")->capture_default_str();
-    sub->add_option("--switch", a->switchAngle, "switching heading (or pitch) change [deg]")->capture_default_str();
-    sub->add_option("--executes", a->executes, "number of executes before stopping")->capture_default_str();
+    sub->add_option("--rudder,--deflection", a->rudder, "deflection [deg]")
+        ->check(Finite & CLI::Range(-90.0, 90.0))
+        ->capture_default_str();
+    sub->add_option("--switch", a->switchAngle, "switching heading (or pitch) change [deg], in (0, 90]")
+        ->check(Finite & CLI::Range(1e-3, 90.0))
+        ->capture_default_str();
+    sub->add_option("--executes", a->executes, "number of executes before stopping")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
     sub->add_option("--plane", a->plane, "horizontal or vertical")
         ->check(CLI::IsMember({"horizontal", "vertical"}))
         ->capture_default_str();
@@ -99,16 +113,24 @@ void addManeuverCommands(CLI::App& app, Commands& commands) {
   {
     auto [sub, a] = add("spiral", "Dieudonné spiral: steady yaw rate against rudder, both branches",
                         [](const ManeuverArgs&) { return ManeuverType::Spiral; });
-    sub->add_option("--max-rudder", a->rudder, "largest rudder angle [deg]")->capture_default_str();
-    sub->add_option("--step", a->step, "rudder step [deg]")->capture_default_str();
-    sub->add_option("--hold", a->hold, "time held at each angle [s]")->capture_default_str();
+    sub->add_option("--max-rudder", a->rudder, "largest rudder angle [deg]")
+        ->check(Finite & CLI::Range(1e-3, 90.0))
+        ->capture_default_str();
+    sub->add_option("--step", a->step, "rudder step [deg]")
+        ->check(Finite & CLI::Range(1e-3, 90.0))
+        ->capture_default_str();
+    sub->add_option("--hold", a->hold, "time held at each angle [s]")->check(Positive)->capture_default_str();
   }
   {
     auto [sub, a] = add("pullout", "pull-out maneuver from port and starboard turns",
                         [](const ManeuverArgs&) { return ManeuverType::PullOut; });
-    sub->add_option("--rudder", a->rudder, "rudder angle of the turn [deg]")->capture_default_str();
-    sub->add_option("--turn-time", a->turnTime, "time in the turn [s]")->capture_default_str();
-    sub->add_option("--release-time", a->releaseTime, "time after the rudder is centred [s]")->capture_default_str();
+    sub->add_option("--rudder", a->rudder, "rudder angle of the turn [deg]")
+        ->check(Finite & CLI::Range(-90.0, 90.0))
+        ->capture_default_str();
+    sub->add_option("--turn-time", a->turnTime, "time in the turn [s]")->check(Positive)->capture_default_str();
+    sub->add_option("--release-time", a->releaseTime, "time after the rudder is centred [s]")
+        ->check(Positive)
+        ->capture_default_str();
   }
   add("stability", "G_h, G_v, lever arms, eigenvalues, critical speeds",
       [](const ManeuverArgs&) { return ManeuverType::Stability; });

@@ -22,7 +22,7 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
         ->required()
         ->check(CLI::ExistingFile);
     run->add_option("--out", a->out, "output folder (default out/<vehicle file name>)");
-    run->add_option("--panels", a->panels, "target panel count")->capture_default_str();
+    run->add_option("--panels", a->panels, "target panel count")->check(PanelCount)->capture_default_str();
     run->add_option("--db", a->db, "coefficient database (default OUT/manta.db)");
     addWithout(run, a->without);
     commands.push_back({run, [a] {
@@ -58,9 +58,13 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
         ->check(CLI::ExistingFile);
     rep->add_option("--compare", a->compare, "further coefficient sets whose turning circles are overlaid")
         ->check(CLI::ExistingFile);
-    rep->add_option("--rudders", a->rudders, "turning-circle rudder angles [deg]")->capture_default_str();
-    rep->add_option("--speed", a->speed, "approach speed [m/s] (default: the set's reference speed)");
-    rep->add_option("--panels", a->panels, "panel count of the pipeline (vehicle TOML)")->capture_default_str();
+    rep->add_option("--rudders", a->rudders, "turning-circle rudder angles [deg]")
+        ->check(Finite & CLI::Range(-90.0, 90.0))
+        ->capture_default_str();
+    rep->add_option("--speed", a->speed, "approach speed [m/s] (default: the set's reference speed)")->check(Positive);
+    rep->add_option("--panels", a->panels, "panel count of the pipeline (vehicle TOML)")
+        ->check(PanelCount)
+        ->capture_default_str();
     commands.push_back({rep, [a] {
                           pipeline::ReportOptions o;
                           o.input = a->in;

@@ -132,3 +132,5 @@ set_tests_properties(report_hostile_names PROPERTIES TIMEOUT 300)
 add_test(NAME cli_no_injection COMMAND ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_path_injection.py
   $<TARGET_FILE:manta> ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json injection)
 set_tests_properties(cli_no_injection PROPERTIES TIMEOUT 300)
+add_test(NAME cli_bad_options COMMAND ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_bad_options.py
+  $<TARGET_FILE:manta> ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json bad_options)

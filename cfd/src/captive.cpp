@@ -332,7 +332,12 @@ CaptiveBatch runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition
       ++batch.served;
     } else {
       try {
-        batch.runs.push_back(solver.run(c));
+        CaptiveRun r = solver.run(c);
+        // A NaN or infinite load is a failed run, never a stored or printed value.
+        if (!r.loads.allFinite() || !r.prime.allFinite())
+          throw CaptiveRunFailure(
+              fmt::format("{} at {} m/s: the solver returned a non-finite load", toString(c.test), c.speed));
+        batch.runs.push_back(std::move(r));
       } catch (const CaptiveRunFailure& f) {
         if (!f.pending && store.database) store.database->recordFailure(store.campaign, c, f.what());
         if (!f.pending)

@@ -284,6 +284,7 @@ void Vehicle::validate() const {
   if (!hull) throw std::invalid_argument("hull: missing");
   const double L = hull->length();
   if (!(L > 0)) throw std::invalid_argument("hull: length must be positive");
+  if (!(L >= 1e-2 && L <= 1e3)) throw std::invalid_argument("hull: length outside the plausible range [0.01, 1000] m");
   for (int i = 0; i <= 2000; ++i) {
     const double r = hull->radius(L * i / 2000.0);
     if (!(r >= 0) || !std::isfinite(r))
@@ -294,6 +295,12 @@ void Vehicle::validate() const {
     const std::string k = "appendage \"" + w.name + "\"";
     if (!(w.rootChord > 0) || !(w.tipChord >= 0)) throw std::invalid_argument(k + ": chords must be positive");
     if (!(w.span > 0)) throw std::invalid_argument(k + ": span must be positive");
+    // Appendages on the scale of their hull (a span of 1e308 gave a NaN volume that was stored).
+    if (!(w.span <= 5 * L) || !(w.rootChord <= 2 * L) || !(w.tipChord <= 2 * L) || !(std::abs(w.rootRadius) <= 5 * L) ||
+        !(std::abs(w.rootLeadingEdge) <= 5 * L))
+      throw std::invalid_argument(k + ": span, chords, root radius and position must be within a few hull lengths (" +
+                                  std::to_string(L) + " m)");
+    if (!(std::abs(w.sweep) < 1.5)) throw std::invalid_argument(k + ": sweep must be within ±86°");
     if (std::abs(w.deflection) > M_PI / 2) throw std::invalid_argument(k + ": deflection beyond ±90°");
     if (w.hinge < 0 || w.hinge > 1) throw std::invalid_argument(k + ": hinge must be a chord fraction in [0, 1]");
     if (w.control == ControlKind::Rudder || w.control == ControlKind::SternPlanes ||

@@ -18,10 +18,18 @@ void MeshOptions::validate() const {
   if (hullCircumferential < 4) throw std::invalid_argument("mesh.circumferential: at least 4 panels around the hull");
   if (wingChordwise < 2) throw std::invalid_argument("mesh.chordwise: at least 2 panels per side");
   if (wingSpanwise < 1) throw std::invalid_argument("mesh.spanwise: at least 1 panel along the span");
+  // Upper limits far beyond any mesh a dense solver can hold (8 N² bytes per matrix): a count of
+  // 2e9 is a typing error, not a mesh, and would end in an allocation failure or a hang.
+  if (hullAxial > 5000) throw std::invalid_argument("mesh.axial: at most 5000 panels along the hull");
+  if (hullCircumferential > 2000)
+    throw std::invalid_argument("mesh.circumferential: at most 2000 panels around the hull");
+  if (wingChordwise > 500) throw std::invalid_argument("mesh.chordwise: at most 500 panels per side");
+  if (wingSpanwise > 500) throw std::invalid_argument("mesh.spanwise: at most 500 panels along the span");
 }
 
 MeshOptions MeshOptions::forPanelCount(const Vehicle& v, int panels) {
-  if (panels < 100) throw std::invalid_argument("--panels: at least 100");
+  if (panels < 50) throw std::invalid_argument("--panels: at least 50");
+  if (panels > 2000000) throw std::invalid_argument("--panels: at most 2,000,000");
   MeshOptions o;
   const double hullShare = v.wings.empty() ? 1.0 : 0.7;
   // Hull panels about square: axial ≈ 2 × circumferential for an L/D ≈ 8 body with

@@ -236,8 +236,9 @@ std::vector<CaptiveCondition> readCaptiveMatrix(const std::filesystem::path& pat
         if ((k == "drift_deg" || k == "incidence_deg") && std::abs(x) >= 90) r.fail(k, "beyond ±90 degrees");
         if ((k == "rudder_deg" || k == "stern_planes_deg" || k == "bow_planes_deg") && std::abs(x) > 45)
           r.fail(k, "beyond ±45 degrees");
-        if (k == "arm_radius_m" && !(std::abs(x) > 0))
-          r.fail(k, "must be a nonzero finite radius [m] (negative: rotation of the other sense)");
+        if (k == "arm_radius_m" && !(std::abs(x) >= 1e-3 && std::abs(x) <= 1e6))
+          r.fail(k,
+                 "must be a radius between 1 mm and 1000 km, either sign [m] (negative: rotation of the other sense)");
         for (CaptiveCondition c : runs) {
           if (k == "drift_deg") c.drift = x * kRadPerDeg;
           if (k == "incidence_deg") c.incidence = x * kRadPerDeg;

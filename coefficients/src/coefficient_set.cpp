@@ -1,5 +1,6 @@
 #include "manta/coefficients/coefficient_set.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -56,12 +57,7 @@ ControlSurface readSurface(const Reader& r) {
 }  // namespace
 
 CoefficientSet parseCoefficientSet(const std::string& text, const std::string& file) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(file, "(JSON)", std::string("not valid JSON: ") + e.what());
-  }
+  const json j = parseJsonStrict(text, file);
   Reader top(j, file, "");
   top.allowOnly({"format", "version", "vehicle", "reference", "mass_properties", "coefficients", "hull_crossflow",
                  "propulsion", "controls", "estimates", "notes"});
@@ -188,6 +184,47 @@ void CoefficientSet::validate() const {
   positive(mass.mass, "mass_properties.mass");
   positive(mass.weight, "mass_properties.weight");
   if (mass.buoyancy < 0) throw InputError(f, "mass_properties.buoyancy", "must not be negative");
+  // Plausible ranges: finite values far outside them are typing errors that would otherwise give
+  // a confident answer (a reference length of 1e-300 gave G_h = NaN with exit 0).
+  auto within = [&](double v, double lo, double hi, const char* key, const char* unit) {
+    if (!(v >= lo && v <= hi))
+      throw InputError(f, key, fmt::format("{:g} {} is outside the plausible range [{:g}, {:g}]", v, unit, lo, hi));
+  };
+  within(reference.rho, 500, 2000, "reference.rho", "kg/m^3");
+  within(reference.g, 1, 30, "reference.g", "m/s^2");
+  within(reference.length, 1e-2, 1e3, "reference.length", "m");
+  within(reference.speed, 1e-3, 100, "reference.speed", "m/s");
+  const double L = reference.length;
+  within(reference.originAftOfNose, -10 * L, 10 * L, "reference.origin_aft_of_nose", "m");
+  // The mass of a body about as large as its reference length: m' = m / (ρ/2 L³) between 1e-5
+  // (a slender hull many L long would still exceed it) and 10.
+  const double mPrime = massPrime();
+  if (!(mPrime >= 1e-5 && mPrime <= 10))
+    throw InputError(
+        f, "mass_properties.mass",
+        fmt::format("m' = m / (rho/2 L^3) = {:.3g} is implausible for L = {:g} m (expected 1e-5 to 10)", mPrime, L));
+  // W is m g by definition.
+  if (std::abs(mass.weight - mass.mass * reference.g) > 0.01 * mass.mass * reference.g)
+    throw InputError(f, "mass_properties.weight",
+                     fmt::format("{:g} N is not m g = {:g} N (within 1 %)", mass.weight, mass.mass * reference.g));
+  // An underwater vehicle floats near neutral: buoyancy within a factor 2 of the weight.
+  if (mass.buoyancy > 0 && !(mass.buoyancy >= 0.5 * mass.weight && mass.buoyancy <= 2 * mass.weight))
+    throw InputError(
+        f, "mass_properties.buoyancy",
+        fmt::format("{:g} N against a weight of {:g} N: not within a factor 2 of neutral", mass.buoyancy, mass.weight));
+  for (int k = 0; k < 3; ++k) {
+    const char* cg[3] = {"mass_properties.cg[0]", "mass_properties.cg[1]", "mass_properties.cg[2]"};
+    const char* cb[3] = {"mass_properties.cb[0]", "mass_properties.cb[1]", "mass_properties.cb[2]"};
+    within(mass.cg[k], -L, L, cg[k], "m");
+    within(mass.cb[k], -L, L, cb[k], "m");
+  }
+  // Prime coefficients are of order 0.001-1; beyond 100 a value is an error (Zw = 1e308 printed
+  // G_v = +1 stable with NaN roots).
+  for (const auto& [key, c] : coefficients) {
+    if (!std::isfinite(c.value) || std::abs(c.value) > 100)
+      throw InputError(f, "coefficients." + key,
+                       fmt::format("{:g} is not a plausible prime coefficient (|value| <= 100)", c.value));
+  }
   const Inertia& I = mass.inertia;
   positive(I.Ixx, "mass_properties.inertia.Ixx");
   positive(I.Iyy, "mass_properties.inertia.Iyy");

@@ -257,7 +257,7 @@ TEST(Geometry, CaptiveMatrixFromToml) {
   refuses("[[run]]\ntest = \"spin\"\nspeed = 3\n", "matrix_bad.toml: run\\[0\\]\\.test: \"spin\" is not one of");
   refuses("[[run]]\ntest = \"drift\"\nspeed = 3\ndrift_deg = 2\nroll_deg = 2\n", "run\\[0\\]\\.roll_deg: unknown key");
   refuses("[[run]]\ntest = \"arm_yaw\"\nspeed = 3\narm_radius_m = [10, 0]\n",
-          "run\\[0\\]\\.arm_radius_m: must be a nonzero finite radius");
+          "run\\[0\\]\\.arm_radius_m: must be a radius between 1 mm and 1000 km");
   refuses("[[run]]\ntest = \"drift\"\nspeed = 3\ndrift_deg = 2\narm_radius_m = 10\n",
           "run\\[0\\]\\.arm_radius_m: unknown key");
   refuses("[[run]]\ntest = \"rudder\"\nspeed = 3\nrudder_deg = 5\ndrift_deg = 95\n", "run\\[0\\]\\.drift_deg: beyond");

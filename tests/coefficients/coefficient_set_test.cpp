@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <regex>
 
+#include "manta/common/json_table.hpp"
 #include "test_support.hpp"
 
 using namespace manta::coefficients;
@@ -60,4 +63,27 @@ TEST(CoefficientSet, UnphysicalValuesAreRejected) {
   s = manta::test::nps();
   s.strips[3].dx *= 2;  // overlap
   EXPECT_THROW(s.validate(), InputError);
+}
+
+// A key given twice is refused with its path, not resolved silently in favour of the last one
+// (a second "mass" turned SUBOFF's G_h = -0.443 into +1.577); in arrays the element is named.
+TEST(CoefficientSetFile, DuplicateKeysAreRefusedWithTheirPath) {
+  auto refuses = [](const std::string& text, const std::string& key) {
+    try {
+      manta::parseJsonStrict(text, "dup.json");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+      EXPECT_NE(std::string(e.what()).find("duplicate key"), std::string::npos);
+    }
+  };
+  refuses(R"({"a": 1, "a": 2})", "a");
+  refuses(R"({"m": {"mass": 1, "x": [1, 2], "mass": 2}})", "m.mass");
+  refuses(R"({"e": [{"k": 1}, {"k": 2, "k": 3}]})", "e[1].k");
+  refuses(R"({"e": [[1, {"a": 0}], {"b": 1, "b": 1}]})", "e[1].b");
+  EXPECT_NO_THROW(manta::parseJsonStrict(R"({"a": {"k": 1}, "b": {"k": 2}, "c": [{"k": 1}, {"k": 1}]})", "ok.json"));
+  std::ifstream in(manta::test::sourcePath("data/vehicles/suboff_roddy1990.json"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("\"mass_properties\": {"), 20, "\"mass_properties\": {\"mass\": 1.0, ");
+  EXPECT_THROW(parseCoefficientSet(text, "dup.json"), InputError);
 }

@@ -15,6 +15,11 @@
 
 namespace manta {
 
+/// Parses JSON text strictly: a syntax error, or a key given twice in one object (which JSON
+/// parsers otherwise resolve silently, the last one winning), is an InputError naming `file` and
+/// the key path.
+nlohmann::json parseJsonStrict(const std::string& text, const std::string& file);
+
 class JsonTable {
  public:
   JsonTable(const nlohmann::json& j, std::string file, std::string path)
