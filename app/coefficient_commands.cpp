@@ -130,6 +130,7 @@ void addCoefficients(CLI::App& app, Commands& commands) {
     std::string vehicle, db, out;
     int panels = 4000;
     std::vector<std::string> without;
+    std::string deflection = "linearised", wake = "body";
   };
   auto a = std::make_shared<Args>();
   auto* sub = app.add_subcommand(
@@ -145,6 +146,11 @@ void addCoefficients(CLI::App& app, Commands& commands) {
       ->check(PanelCount)
       ->capture_default_str();
   addWithout(sub, a->without);
+  sub->add_option("--deflection", a->deflection,
+                  "control deflections the runs were made with (manta captive --deflection)")
+      ->check(CLI::IsMember(enumNames(cfd::kDeflectionModelNames)));
+  sub->add_option("--wake", a->wake, "trailing-edge wakes the runs were made with (manta captive --wake)")
+      ->check(CLI::IsMember(enumNames(cfd::kWakeModelNames)));
   commands.push_back(
       {sub, [a] {
          const cfd::VehicleFile vf = cfd::readVehicleFile(a->vehicle);
@@ -152,6 +158,8 @@ void addCoefficients(CLI::App& app, Commands& commands) {
          cfd::PanelCaptiveOptions opt;
          opt.mesh = cfd::MeshOptions::forPanelCount(vf.vehicle, a->panels);
          cfd::switchOffCorrections(opt, a->without);
+         opt.deflection = *enumFromName(cfd::kDeflectionModelNames, a->deflection);
+         opt.wake = *enumFromName(cfd::kWakeModelNames, a->wake);
          co::Database db(a->db);
          const auto campaign = pipeline::panelCampaign(db, a->vehicle, vf, opt);
          const co::CaptiveTable table{a->db, db.runs(campaign)};

@@ -356,6 +356,7 @@ CaptiveBatch runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition
            i + 1, total);
   }
   solver.setMessageHandler({});
+  if (store.database) store.database->checkpoint();
   if (store.database && !csv.empty()) {
     std::string text = coefficients::captiveCsvHeader();
     for (const auto& r : batch.runs) text += coefficients::captiveCsvRow(r);

@@ -84,6 +84,14 @@ Database::Database(const std::filesystem::path& file) : impl_(std::make_unique<I
   }
   sqlite3_busy_timeout(impl_->db, 10000);
   try {
+    // A damaged page or an edit that broke the file's structure is found before anything is read.
+    {
+      Statement check(impl_->db, "PRAGMA quick_check", impl_->file);
+      if (sqlite3_step(check.s) == SQLITE_ROW) {
+        const char* r = reinterpret_cast<const char*>(sqlite3_column_text(check.s, 0));
+        if (r && std::string(r) != "ok") throw InputError(impl_->file, "(integrity)", std::string("damaged: ") + r);
+      }
+    }
     // Write-ahead log with full sync: a committed run survives a crash of the process.
     impl_->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON;");
     // A database of another schema version is refused before anything is written.
@@ -121,7 +129,51 @@ Database::Database(const std::filesystem::path& file) : impl_(std::make_unique<I
 }
 
 Database::~Database() {
-  if (impl_ && impl_->db) sqlite3_close(impl_->db);
+  if (impl_ && impl_->db) {
+    // Committed runs move from the write-ahead log into the file itself, so the file alone
+    // (copied, mailed) holds everything.
+    sqlite3_wal_checkpoint_v2(impl_->db, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
+    sqlite3_close(impl_->db);
+  }
+}
+
+void Database::checkpoint() {
+  if (sqlite3_wal_checkpoint_v2(impl_->db, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr) != SQLITE_OK)
+    throw InputError(impl_->file, "(database)", std::string("checkpoint failed: ") + sqlite3_errmsg(impl_->db));
+}
+
+Database::Summary Database::summary() const {
+  Summary s;
+  {
+    Statement q(impl_->db, "PRAGMA integrity_check", impl_->file);
+    while (sqlite3_step(q.s) == SQLITE_ROW) {
+      const char* r = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
+      s.integrity += (s.integrity.empty() ? "" : "; ") + std::string(r ? r : "?");
+    }
+  }
+  Statement q(impl_->db,
+              "SELECT c.id, c.vehicle, c.solver, c.settings, c.created, "
+              "(SELECT count(*) FROM runs r WHERE r.campaign = c.id), "
+              "(SELECT count(*) FROM failures f WHERE f.campaign = c.id), "
+              "(SELECT count(*) FROM fits t WHERE t.campaign = c.id) FROM campaigns c ORDER BY c.id",
+              impl_->file);
+  while (sqlite3_step(q.s) == SQLITE_ROW) {
+    CampaignSummary c;
+    c.id = sqlite3_column_int64(q.s, 0);
+    auto text = [&](int k) {
+      const auto* t = sqlite3_column_text(q.s, k);
+      return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+    };
+    c.vehicle = text(1);
+    c.solver = text(2);
+    c.settings = text(3);
+    c.created = text(4);
+    c.runs = sqlite3_column_int(q.s, 5);
+    c.failures = sqlite3_column_int(q.s, 6);
+    c.fits = sqlite3_column_int(q.s, 7);
+    s.campaigns.push_back(c);
+  }
+  return s;
 }
 
 std::int64_t Database::campaign(const std::string& vehicle, const std::string& hash, const std::string& solver,

@@ -107,5 +107,39 @@ TEST(Database, ForeignFilesAreRefused) {
   refuses(other, "other.db: schema_version: an SQLite file, but not a manta database");
   const std::string text = freshFile("text.db");
   { std::ofstream(text) << "not a database at all, just some text that is long enough to have a header\n"; }
-  refuses(text, "text.db: \\(database\\): file is not a database");
+  refuses(text, "text.db: \\(database\\): .*file is not a database");
+}
+
+// Committed runs reach the database file itself (checkpointed after a batch and on close), so a
+// copy of manta.db alone, without its -wal file, holds them; a damaged file is refused on open.
+TEST(Database, ACopyOfTheFileAloneHoldsEveryRunAndDamageIsRefused) {
+  const std::string f = freshFile("copy.db"), copy = freshFile("copy_of.db");
+  {
+    Database db(f);
+    const auto c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
+    for (int k = 1; k <= 20; ++k) db.insertRun(c, run(CaptiveTest::Drift, 0.01 * k, 0.001 * k));
+    db.checkpoint();
+    std::filesystem::copy_file(f, copy, std::filesystem::copy_options::overwrite_existing);  // while still open
+  }
+  {
+    Database db(copy);
+    const auto s = db.summary();
+    EXPECT_EQ(s.integrity, "ok");
+    ASSERT_EQ(s.campaigns.size(), 1u);
+    EXPECT_EQ(s.campaigns[0].runs, 20);
+  }
+  // Overwrite the middle of the file (its b-tree pages) with garbage.
+  const auto size = std::filesystem::file_size(copy);
+  {
+    std::fstream io(copy, std::ios::in | std::ios::out | std::ios::binary);
+    io.seekp(std::streamoff(size / 2));
+    const std::string garbage(4096, '\xA5');
+    io.write(garbage.data(), std::streamsize(std::min<std::uintmax_t>(garbage.size(), size / 2 - 1)));
+  }
+  try {
+    Database db(copy);
+    ADD_FAILURE() << "a damaged database was opened";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), copy);
+  }
 }

@@ -25,7 +25,8 @@ class Database {
   static constexpr int kSchemaVersion = 1;
 
   /// Opens (creating if needed) the database file. Throws InputError naming the file for a
-  /// file that is not an SQLite database or has another schema version.
+  /// file that is not an SQLite database, fails SQLite's quick integrity check, or has another
+  /// schema version.
   explicit Database(const std::filesystem::path& file);
   ~Database();
   Database(const Database&) = delete;
@@ -53,6 +54,22 @@ class Database {
                          const std::string& description);
   /// The coefficients of the latest fit of a campaign (empty if none).
   std::vector<FittedCoefficient> latestFit(std::int64_t campaign) const;
+
+  /// Moves committed transactions from the write-ahead log into the database file (also done when
+  /// the database is closed and after every batch), so a copy of the file alone holds every run.
+  void checkpoint();
+
+  struct CampaignSummary {
+    std::int64_t id = 0;
+    std::string vehicle, solver, settings, created;
+    int runs = 0, failures = 0, fits = 0;
+  };
+  struct Summary {
+    std::string integrity;  ///< SQLite's integrity_check: "ok" or the faults found
+    std::vector<CampaignSummary> campaigns;
+  };
+  /// The full integrity check and what each campaign holds (manta db check).
+  Summary summary() const;
 
   const std::filesystem::path& file() const { return file_; }
 

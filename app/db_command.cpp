@@ -1,0 +1,73 @@
+// db: look after a coefficient database: check (integrity and what each campaign holds) and
+// export (every campaign's runs as captive CSV files, with their settings).
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "manta/coefficients/database.hpp"
+
+namespace manta::app {
+
+namespace co = manta::coefficients;
+namespace fs = std::filesystem;
+
+void addDatabaseCommand(CLI::App& app, Commands& commands) {
+  auto* db = app.add_subcommand("db", "coefficient database: check its integrity and contents, export its runs");
+  db->require_subcommand(1);
+  {
+    auto file = std::make_shared<std::string>();
+    auto* check = db->add_subcommand("check", "SQLite integrity check; campaigns with their runs, failures, fits");
+    check->add_option("DB", *file, "coefficient database")->required()->check(CLI::ExistingFile);
+    commands.push_back({check, [file] {
+                          co::Database d(*file);
+                          d.checkpoint();
+                          const auto s = d.summary();
+                          std::cout << fmt::format("{}: integrity {}; {} campaigns\n", *file, s.integrity,
+                                                   s.campaigns.size());
+                          for (const auto& c : s.campaigns)
+                            std::cout << fmt::format(
+                                "  campaign {}: {} ({}), {} runs, {} failures, {} fits, since {}\n"
+                                "    {}\n",
+                                c.id, c.vehicle, c.solver, c.runs, c.failures, c.fits, c.created, c.settings);
+                          return s.integrity == "ok" ? 0 : 1;
+                        }});
+  }
+  {
+    struct Args {
+      std::string file, out;
+      std::int64_t campaign = 0;
+    };
+    auto a = std::make_shared<Args>();
+    auto* ex = db->add_subcommand("export", "every campaign's runs as captive CSV (campaign_<id>.csv) and settings");
+    ex->add_option("DB", a->file, "coefficient database")->required()->check(CLI::ExistingFile);
+    ex->add_option("--out", a->out, "folder for the files")->required();
+    ex->add_option("--campaign", a->campaign, "only this campaign (default: all)");
+    commands.push_back({ex, [a] {
+                          co::Database d(a->file);
+                          int written = 0;
+                          for (const auto& c : d.summary().campaigns) {
+                            if (a->campaign != 0 && c.id != a->campaign) continue;
+                            std::string csv = co::captiveCsvHeader();
+                            for (auto r : d.runs(c.id)) {
+                              r.solver = c.solver;
+                              csv += co::captiveCsvRow(r);
+                            }
+                            const fs::path base = fs::path(a->out) / fmt::format("campaign_{}", c.id);
+                            manta::writeFileAtomic(base.string() + ".csv", csv);
+                            manta::writeFileAtomic(base.string() + ".txt",
+                                                   fmt::format("vehicle: {}\nsolver: {}\nsettings: {}\nruns: {}\n",
+                                                               c.vehicle, c.solver, c.settings, c.runs));
+                            std::cout << fmt::format("wrote {}.csv ({} runs of {})\n", base.string(), c.runs,
+                                                     c.vehicle);
+                            ++written;
+                          }
+                          if (a->campaign != 0 && written == 0)
+                            throw manta::InputError(a->file, "campaigns", fmt::format("no campaign {}", a->campaign));
+                          return 0;
+                        }});
+  }
+}
+
+}  // namespace manta::app
