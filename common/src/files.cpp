@@ -1,7 +1,9 @@
 #include "manta/common/files.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <fstream>
 #include <iterator>
 
@@ -18,6 +20,16 @@ void writeFileAtomic(const std::filesystem::path& file, const std::string& text)
   name += ".tmp.";
   name += std::to_string(::getpid());
   const fs::path tmp = dir / name;
+  // Temporaries of this file left by writers that were killed (their process is gone) are removed.
+  const std::string prefix = name.substr(0, name.size() - std::to_string(::getpid()).size());
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() <= prefix.size() || n.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string pid = n.substr(prefix.size());
+    if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+    if (::kill(pid_t(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove(e.path(), ec);
+  }
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(tmp.string(), "(file)", "cannot open for writing");

@@ -9,6 +9,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
@@ -111,7 +112,12 @@ int roots(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
 }
 
 void check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string("CVODE ") + what + " failed: " + CVodeGetReturnFlagName(flag));
+  if (flag < 0) {
+    char* name = CVodeGetReturnFlagName(flag);  // allocated by SUNDIALS, freed by the caller
+    const std::string message = std::string("CVODE ") + what + " failed: " + (name ? name : "?");
+    std::free(name);
+    throw std::runtime_error(message);
+  }
 }
 
 }  // namespace
@@ -217,8 +223,10 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
     const int flag = CVode(cv.mem, tout, cv.y, &t, CV_NORMAL);
     if (flag < 0) {
       result.status.reason = SimulationStatus::Reason::IntegratorFailure;
-      result.status.message =
-          std::string("CVODE failed at t = ") + std::to_string(t) + " s: " + CVodeGetReturnFlagName(flag);
+      // SUNDIALS allocates the flag's name; the caller frees it.
+      char* name = CVodeGetReturnFlagName(flag);
+      result.status.message = std::string("CVODE failed at t = ") + std::to_string(t) + " s: " + (name ? name : "?");
+      std::free(name);
       break;
     }
     if (flag == CV_ROOT_RETURN) {

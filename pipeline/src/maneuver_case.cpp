@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "manta/coefficients/conversions.hpp"
+#include "manta/coefficients/database.hpp"
 #include "manta/common/toml_table.hpp"
 #include "manta/common/units.hpp"
 #include "manta/maneuvers/report.hpp"
@@ -86,11 +88,20 @@ namespace {
 namespace co = manta::coefficients;
 namespace mv = manta::maneuvers;
 
+// The time series first and the JSON last, naming the series it belongs to by its fingerprint:
+// killed between the two, the folder holds a new CSV beside the old JSON, which no longer
+// matches it (a reader checks "time_series"), never an unmarked mixture.
 void writeOutputs(const std::filesystem::path& dir, const std::string& stem, const std::string& json,
                   const std::string* csv, const MessageHandler& messages) {
   if (dir.empty()) return;
-  manta::writeFileAtomic(dir / (stem + ".json"), json);
-  if (csv) manta::writeFileAtomic(dir / (stem + ".csv"), *csv);
+  if (csv) {
+    manta::writeFileAtomic(dir / (stem + ".csv"), *csv);
+    nlohmann::json doc = nlohmann::json::parse(json);
+    doc["time_series"] = {{"file", stem + ".csv"}, {"fnv1a64", co::fingerprint(*csv)}};
+    manta::writeFileAtomic(dir / (stem + ".json"), doc.dump(2) + "\n");
+  } else {
+    manta::writeFileAtomic(dir / (stem + ".json"), json);
+  }
   notify(messages, MessageLevel::Info,
          "  wrote " + (dir / (stem + ".json")).string() + (csv ? " and .csv" : "") + "\n");
 }

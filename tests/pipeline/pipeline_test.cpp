@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/captive_run.hpp"
+#include "manta/coefficients/database.hpp"
 #include "manta/common/files.hpp"
+#include "manta/common/json_table.hpp"
 #include "manta/pipeline/campaign.hpp"
 #include "manta/pipeline/maneuver_case.hpp"
 #include "manta/pipeline/run.hpp"
@@ -188,4 +191,24 @@ TEST(Pipeline, AFailedIntegrationLeavesEarlierOutputsAlone) {
     EXPECT_NE(warnings.find("the integration failed"), std::string::npos);
     EXPECT_EQ(readTextFile(file), before);
   }
+}
+
+// A maneuver's outputs are a consistent pair: the CSV is written first, the JSON last with the
+// CSV's fingerprint; temporaries left by killed writers are cleaned on the next write.
+TEST(Pipeline, OutputPairsAreConsistentAndStaleTemporariesCleaned) {
+  const auto out = std::filesystem::path(testing::TempDir()) / "output_pair";
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  const auto stale = out / ".turning_circle.json.tmp.999999999";  // a pid that cannot be alive
+  { std::ofstream(stale) << "half a file"; }
+  Case c;
+  c.coefficientSet = manta::test::sourcePath("data/vehicles/nps_auv2.json");
+  c.options.speed = 1.885;
+  c.options.duration = 100;
+  c.outDir = out;
+  ASSERT_TRUE(runCase(c));
+  EXPECT_FALSE(std::filesystem::exists(stale));
+  const auto json = manta::parseJsonStrict(readTextFile(out / "turning_circle.json"), "turning_circle.json");
+  EXPECT_EQ(json["time_series"]["file"], "turning_circle.csv");
+  EXPECT_EQ(json["time_series"]["fnv1a64"], manta::coefficients::fingerprint(readTextFile(out / "turning_circle.csv")));
 }
