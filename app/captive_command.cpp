@@ -86,6 +86,9 @@ int runCaptive(const Args& a) {
       throw std::runtime_error(
           "--solver openfoam: simpleFoam not found (install Debian's openfoam package: bash scripts/setup.sh)");
   }
+  const auto identity = foam ? pipeline::foamIdentity(pipeline::vehicleFingerprint(a.file), vf, fo, a.stlPanels)
+                             : pipeline::panelIdentity(pipeline::vehicleFingerprint(a.file), vf, opt);
+  fo.campaignKey = identity.key();
   const cfd::MeshOptions stlMesh = cfd::MeshOptions::forPanelCount(vf.vehicle, a.stlPanels);
   auto solver = foam ? cfd::makeOpenFoamCaptiveSolver(vf.vehicle, stlMesh, fo, vf.reference)
                      : cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
@@ -98,12 +101,8 @@ int runCaptive(const Args& a) {
                            matrix.size(), solver->name(), vf.reference.length, vf.reference.originAftOfNose);
   if (foam) cfd::writeFoamCampaignScripts(fo, matrix);
   std::unique_ptr<co::Database> db;
-  cfd::CaptiveStore store;
-  if (!a.db.empty()) {
-    db = std::make_unique<co::Database>(a.db);
-    store = {db.get(), foam ? pipeline::foamCampaign(*db, a.file, vf, fo, a.stlPanels)
-                            : pipeline::panelCampaign(*db, a.file, vf, opt)};
-  }
+  if (!a.db.empty()) db = std::make_unique<co::Database>(a.db);
+  const cfd::CaptiveStore store = pipeline::captiveStore(db.get(), identity);
   const auto batch = cfd::runMatrix(*solver, matrix, a.out.empty() ? fs::path() : fs::path(a.out) / "captive.csv",
                                     store, consoleMessages());
   const auto& results = batch.runs;
@@ -121,7 +120,7 @@ int runCaptive(const Args& a) {
   for (const auto& f : batch.failures)
     if (!f.pending) std::cerr << "manta: run failed: " << f.what() << "\n";
   std::cout << co::captiveCsvHeader();
-  for (const auto& r : results) std::cout << co::captiveCsvRow(r);
+  for (const auto& r : results) std::cout << co::captiveCsvRow(r, store.key);
   if (!results.empty() && !results.front().notes.empty()) std::cout << "note: " << results.front().notes << "\n";
   if (const auto M = solver->addedMass()) {
     const auto P = cfd::addedMassPrime(*M, vf.reference.rho, vf.reference.length);

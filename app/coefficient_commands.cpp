@@ -162,7 +162,7 @@ void addCoefficients(CLI::App& app, Commands& commands) {
          opt.wake = *enumFromName(cfd::kWakeModelNames, a->wake);
          co::Database db(a->db);
          const auto campaign = pipeline::panelCampaign(db, a->vehicle, vf, opt);
-         const co::CaptiveTable table{a->db, db.runs(campaign)};
+         const co::CaptiveTable table{a->db, db.runs(campaign), {}};
          if (table.runs.empty())
            throw manta::InputError(a->db, "runs",
                                    "no runs of " + a->vehicle + " with these solver settings (--panels " +

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "manta/coefficients/database.hpp"
+#include "manta/pipeline/campaign.hpp"
 
 namespace manta::app {
 
@@ -31,7 +32,15 @@ void addDatabaseCommand(CLI::App& app, Commands& commands) {
                                 "  campaign {}: {} ({}), {} runs, {} failures, {} fits, since {}\n"
                                 "    {}\n",
                                 c.id, c.vehicle, c.solver, c.runs, c.failures, c.fits, c.created, c.settings);
-                          return s.integrity == "ok" ? 0 : 1;
+                          if (!s.badRuns.empty()) {
+                            std::string ids;
+                            for (const auto id : s.badRuns) ids += fmt::format("{}{}", ids.empty() ? "" : ", ", id);
+                            std::cout << fmt::format(
+                                "  {} runs fail their checksum (edited in place or damaged; refused when read): "
+                                "ids {}\n",
+                                s.badRuns.size(), ids);
+                          }
+                          return s.integrity == "ok" && s.badRuns.empty() ? 0 : 1;
                         }});
   }
   {
@@ -44,29 +53,30 @@ void addDatabaseCommand(CLI::App& app, Commands& commands) {
     ex->add_option("DB", a->file, "coefficient database")->required()->check(CLI::ExistingFile);
     ex->add_option("--out", a->out, "folder for the files")->required();
     ex->add_option("--campaign", a->campaign, "only this campaign (default: all)");
-    commands.push_back({ex, [a] {
-                          co::Database d(a->file);
-                          int written = 0;
-                          for (const auto& c : d.summary().campaigns) {
-                            if (a->campaign != 0 && c.id != a->campaign) continue;
-                            std::string csv = co::captiveCsvHeader();
-                            for (auto r : d.runs(c.id)) {
-                              r.solver = c.solver;
-                              csv += co::captiveCsvRow(r);
-                            }
-                            const fs::path base = fs::path(a->out) / fmt::format("campaign_{}", c.id);
-                            manta::writeFileAtomic(base.string() + ".csv", csv);
-                            manta::writeFileAtomic(base.string() + ".txt",
-                                                   fmt::format("vehicle: {}\nsolver: {}\nsettings: {}\nruns: {}\n",
-                                                               c.vehicle, c.solver, c.settings, c.runs));
-                            std::cout << fmt::format("wrote {}.csv ({} runs of {})\n", base.string(), c.runs,
-                                                     c.vehicle);
-                            ++written;
-                          }
-                          if (a->campaign != 0 && written == 0)
-                            throw manta::InputError(a->file, "campaigns", fmt::format("no campaign {}", a->campaign));
-                          return 0;
-                        }});
+    commands.push_back(
+        {ex, [a] {
+           co::Database d(a->file);
+           int written = 0;
+           for (const auto& c : d.summary().campaigns) {
+             if (a->campaign != 0 && c.id != a->campaign) continue;
+             std::string csv = co::captiveCsvHeader();
+             const std::string key = pipeline::CampaignIdentity{c.vehicle, c.geometryHash, c.solver, c.settings}.key();
+             for (auto r : d.runs(c.id)) {
+               r.solver = c.solver;
+               csv += co::captiveCsvRow(r, key);
+             }
+             const fs::path base = fs::path(a->out) / fmt::format("campaign_{}", c.id);
+             manta::writeFileAtomic(base.string() + ".csv", csv);
+             manta::writeFileAtomic(base.string() + ".txt",
+                                    fmt::format("vehicle: {}\nsolver: {}\nsettings: {}\nruns: {}\ncampaign key: {}\n",
+                                                c.vehicle, c.solver, c.settings, c.runs, key));
+             std::cout << fmt::format("wrote {}.csv ({} runs of {})\n", base.string(), c.runs, c.vehicle);
+             ++written;
+           }
+           if (a->campaign != 0 && written == 0)
+             throw manta::InputError(a->file, "campaigns", fmt::format("no campaign {}", a->campaign));
+           return 0;
+         }});
   }
 }
 

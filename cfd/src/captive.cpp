@@ -14,6 +14,8 @@
 #include "manta/cfd/panel_method.hpp"
 #include "manta/cfd/viscous.hpp"
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/files.hpp"
+#include "manta/common/input_error.hpp"
 #include "manta/common/units.hpp"
 
 namespace manta::cfd {
@@ -307,14 +309,54 @@ int CaptiveBatch::failed() const {
 }
 int CaptiveBatch::pending() const { return int(failures.size()) - failed(); }
 
+namespace {
+// A captive CSV that a batch will append to or replace: the same columns and the same campaign,
+// or it is refused before anything runs; a last row torn by a kill (no newline) is cut off.
+void checkCaptiveCsv(const std::filesystem::path& csv, const std::string& key, const MessageHandler& messages) {
+  if (!std::filesystem::exists(csv) || std::filesystem::file_size(csv) == 0) return;
+  std::string text = manta::readTextFile(csv);
+  if (text.back() != '\n') {
+    const auto cut = text.rfind('\n');
+    text.resize(cut == std::string::npos ? 0 : cut + 1);
+    notify(messages, MessageLevel::Warning,
+           fmt::format("  {}: its last row was torn (a killed batch) and is dropped", csv.string()));
+    manta::writeFileAtomic(csv, text);
+    if (text.empty()) return;
+  }
+  const std::string header = coefficients::captiveCsvHeader();
+  if (text.compare(0, header.size(), header) != 0) {
+    // Another layout (an older manta's, or another file): kept beside, never appended to or lost.
+    std::filesystem::path aside;
+    for (int n = 1; aside.empty() || std::filesystem::exists(aside); ++n)
+      aside = csv.string() + fmt::format(".{}.old", n);
+    std::filesystem::rename(csv, aside);
+    notify(messages, MessageLevel::Warning,
+           fmt::format("  {}: other columns than this manta writes (an older version?): kept as {}", csv.string(),
+                       aside.string()));
+    return;
+  }
+  if (text.size() == header.size()) return;
+  const auto table = coefficients::readCaptiveCsv(csv);
+  if (table.campaign != key)
+    throw manta::InputError(
+        csv.string(), "campaign",
+        fmt::format("holds runs of campaign \"{}\", this batch is campaign \"{}\" (another vehicle file, geometry "
+                    "or solver settings): write to another folder or remove the file, so the two are not mixed",
+                    table.campaign, key));
+}
+}  // namespace
+
 CaptiveBatch runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
                        const std::filesystem::path& csv, const CaptiveStore& store, const MessageHandler& messages) {
   const auto t0 = std::chrono::steady_clock::now();
   solver.setMessageHandler(messages);
   std::ofstream out;
+  if (!csv.empty()) {
+    checkCaptiveCsv(csv, store.key, messages);
+    if (!csv.parent_path().empty()) std::filesystem::create_directories(csv.parent_path());
+  }
   if (!csv.empty() && !store.database) {
     const bool fresh = !std::filesystem::exists(csv) || std::filesystem::file_size(csv) == 0;
-    if (!csv.parent_path().empty()) std::filesystem::create_directories(csv.parent_path());
     out.open(csv, std::ios::app);
     if (!out) throw std::runtime_error(csv.string() + ": cannot open for writing");
     if (fresh) out << coefficients::captiveCsvHeader() << std::flush;
@@ -349,7 +391,7 @@ CaptiveBatch runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition
       ++batch.computed;
       if (store.database) store.database->insertRun(store.campaign, batch.runs.back());  // committed before the next
     }
-    if (out) out << coefficients::captiveCsvRow(batch.runs.back()) << std::flush;  // written as it goes
+    if (out) out << coefficients::captiveCsvRow(batch.runs.back(), store.key) << std::flush;  // written as it goes
     notify(messages, MessageLevel::Progress,
            fmt::format("  captive test {}/{} ({}) {:.2f} s{}", i + 1, total, toString(c.test),
                        batch.runs.back().wallTime, stored ? " (from the database)" : ""),
@@ -358,8 +400,12 @@ CaptiveBatch runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition
   solver.setMessageHandler({});
   if (store.database) store.database->checkpoint();
   if (store.database && !csv.empty()) {
+    // The whole campaign, so that a batch of a few conditions does not drop the earlier ones.
     std::string text = coefficients::captiveCsvHeader();
-    for (const auto& r : batch.runs) text += coefficients::captiveCsvRow(r);
+    for (auto r : store.database->runs(store.campaign)) {
+      r.solver = solver.name();
+      text += coefficients::captiveCsvRow(r, store.key);
+    }
     manta::writeFileAtomic(csv, text);
   }
   batch.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -22,6 +22,8 @@
 #include <sstream>
 
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/files.hpp"
+#include "manta/common/input_error.hpp"
 #include "manta/common/process.hpp"
 #include "manta/common/units.hpp"
 
@@ -696,6 +698,10 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
     const fs::path meshDir = options_.workDir / foamMeshName(c), caseDir = options_.workDir / foamCaseName(c);
     const bool collect = options_.mode == OpenFoamOptions::Mode::Collect;
     const bool prepare = options_.mode == OpenFoamOptions::Mode::Prepare;
+    // A folder of another campaign is never reused or collected (its forces would be filed
+    // under this one).
+    checkFoamCampaign(meshDir, options_.campaignKey, !collect);
+    checkFoamCampaign(caseDir, options_.campaignKey, !collect);
     if (!collect) {
       if (!fs::exists(meshDir / "Allrun")) writeMeshCase(meshDir, c);
       if (!fs::exists(caseDir / "Allrun")) writeRunCase(caseDir, meshDir, c);
@@ -1009,7 +1015,31 @@ std::unique_ptr<CaptiveSolver> makeOpenFoamCaptiveSolver(const Vehicle& vehicle,
   return std::make_unique<OpenFoamCaptiveSolver>(vehicle, surface, options, reference);
 }
 
+void checkFoamCampaign(const fs::path& dir, const std::string& key, bool stampIfNew) {
+  const fs::path stamp = dir / ".manta_campaign";
+  if (fs::exists(stamp)) {
+    std::string held = manta::readTextFile(stamp);
+    while (!held.empty() && (held.back() == '\n' || held.back() == '\r')) held.pop_back();
+    if (held != key)
+      throw manta::InputError(stamp.string(), "campaign",
+                              fmt::format("{} holds cases of campaign \"{}\", this batch is campaign \"{}\" "
+                                          "(another vehicle file, mesh or solver settings): use another --work "
+                                          "folder or remove this one",
+                                          dir.string(), held, key));
+    return;
+  }
+  if (fs::exists(dir / "Allrun"))
+    throw manta::InputError(stamp.string(), "campaign",
+                            fmt::format("missing: {} was prepared by an older manta or by hand, so which vehicle and "
+                                        "settings it holds is unknown; use another --work folder or remove it",
+                                        dir.string()));
+  if (!stampIfNew) return;
+  fs::create_directories(dir);
+  manta::writeFileAtomic(stamp, key + "\n");
+}
+
 void writeFoamCampaignScripts(const OpenFoamOptions& options, const std::vector<CaptiveCondition>& matrix) {
+  checkFoamCampaign(options.workDir, options.campaignKey, true);
   std::string s = scriptPrologue("every mesh, then every run of this campaign, in order", options.processes);
   std::set<std::string> meshes;
   for (const auto& c : matrix)

@@ -69,17 +69,17 @@ Eigen::Vector3d CaptiveCondition::rotation() const {
 
 std::string captiveCsvHeader() {
   return "test,speed_m_s,drift_deg,incidence_deg,arm_radius_m,rudder_deg,stern_planes_deg,bow_planes_deg,"
-         "X_N,Y_N,Z_N,K_Nm,M_Nm,N_Nm,Xp,Yp,Zp,Kp,Mp,Np,panels,wall_time_s,solver\n";
+         "X_N,Y_N,Z_N,K_Nm,M_Nm,N_Nm,Xp,Yp,Zp,Kp,Mp,Np,panels,wall_time_s,solver,campaign\n";
 }
 
-std::string captiveCsvRow(const CaptiveRun& r) {
+std::string captiveCsvRow(const CaptiveRun& r, std::string_view campaign) {
   const auto& c = r.condition;
   std::string s = fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", toString(c.test), c.speed,
                               c.drift * kDegPerRad, c.incidence * kDegPerRad, c.armRadius, c.rudder * kDegPerRad,
                               c.sternPlanes * kDegPerRad, c.bowPlanes * kDegPerRad);
   for (int i = 0; i < 6; ++i) s += fmt::format(",{:.9g}", r.loads[i]);
   for (int i = 0; i < 6; ++i) s += fmt::format(",{:.9g}", r.prime[i]);
-  s += fmt::format(",{},{:.4f},{}\n", r.panels, r.wallTime, r.solver);
+  s += fmt::format(",{},{:.4f},{},{}\n", r.panels, r.wallTime, r.solver, campaign);
   return s;
 }
 
@@ -126,6 +126,7 @@ CaptiveTable readCaptiveCsv(const std::filesystem::path& csv) {
   t.source = file;
   std::map<std::string, std::size_t> byCondition;  // condition key -> run index
   std::vector<int> lineOf;                         // line of each run
+  int campaignLine = 0;                            // line the file's campaign was read from
   int lineNo = 1;
   while (std::getline(in, line)) {
     ++lineNo;
@@ -168,6 +169,18 @@ CaptiveTable readCaptiveCsv(const std::filesystem::path& csv) {
     if (col.count("panels")) r.panels = int(number("panels"));
     if (col.count("wall_time_s")) r.wallTime = number("wall_time_s");
     if (col.count("solver")) r.solver = cells[col["solver"]];
+    if (col.count("campaign")) {
+      // One file, one campaign: rows of another vehicle or other settings appended to it would
+      // make a fit of a mixture.
+      const std::string& k = cells[col["campaign"]];
+      if (t.runs.empty() && byCondition.empty())
+        t.campaign = k, campaignLine = lineNo;
+      else if (k != t.campaign)
+        throw InputError(file, where + ", campaign",
+                         "\"" + k + "\" differs from \"" + t.campaign + "\" on line " + std::to_string(campaignLine) +
+                             ": the file mixes runs of two campaigns (another vehicle, geometry or settings); "
+                             "fit each campaign from its own file");
+    }
     std::string key = name;
     for (const char* k : {"speed_m_s", "drift_deg", "incidence_deg", "arm_radius_m", "rudder_deg", "stern_planes_deg",
                           "bow_planes_deg"})

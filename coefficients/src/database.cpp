@@ -1,5 +1,6 @@
 #include "manta/coefficients/database.hpp"
 
+#include <fmt/format.h>
 #include <sqlite3.h>
 
 #include <cstdio>
@@ -21,7 +22,7 @@ CREATE TABLE IF NOT EXISTS runs (
   speed REAL NOT NULL, drift REAL NOT NULL, incidence REAL NOT NULL, arm_radius REAL NOT NULL,
   rudder REAL NOT NULL, stern_planes REAL NOT NULL, bow_planes REAL NOT NULL,
   X REAL, Y REAL, Z REAL, K REAL, M REAL, N REAL, Xp REAL, Yp REAL, Zp REAL, Kp REAL, Mp REAL, Np REAL,
-  panels INTEGER, wall_time REAL, notes TEXT, created TEXT NOT NULL DEFAULT (datetime('now')),
+  panels INTEGER, wall_time REAL, notes TEXT, created TEXT NOT NULL DEFAULT (datetime('now')), checksum TEXT,
   UNIQUE (campaign, test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes));
 CREATE TABLE IF NOT EXISTS failures (
   id INTEGER PRIMARY KEY, campaign INTEGER NOT NULL REFERENCES campaigns(id), test TEXT NOT NULL,
@@ -47,6 +48,50 @@ struct Statement {
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
 };
+}  // namespace
+
+namespace {
+constexpr const char* kRunColumns =
+    "test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes, X, Y, Z, K, M, N, "
+    "Xp, Yp, Zp, Kp, Mp, Np, panels, wall_time, notes";
+// What a read adds to kRunColumns: the row id and its stored checksum (columns 23 and 24).
+constexpr const char* kCheckedRunColumns =
+    "test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes, X, Y, Z, K, M, N, "
+    "Xp, Yp, Zp, Kp, Mp, Np, panels, wall_time, notes, id, checksum";
+
+CaptiveRun readRunColumns(sqlite3_stmt* s, const std::string& file) {
+  CaptiveRun r;
+  const auto* t = sqlite3_column_text(s, 0);
+  const std::string name = t ? reinterpret_cast<const char*>(t) : "";
+  const auto test = captiveTestFromString(name);
+  if (!test) throw InputError(file, "runs.test", "unknown test \"" + name + "\" (known: " + captiveTestNames() + ")");
+  auto& k = r.condition;
+  k.test = *test;
+  double* c[7] = {&k.speed, &k.drift, &k.incidence, &k.armRadius, &k.rudder, &k.sternPlanes, &k.bowPlanes};
+  for (int k = 0; k < 7; ++k) *c[k] = sqlite3_column_double(s, 1 + k);
+  for (int k = 0; k < 6; ++k) r.loads[k] = sqlite3_column_double(s, 8 + k);
+  for (int k = 0; k < 6; ++k) r.prime[k] = sqlite3_column_double(s, 14 + k);
+  r.panels = sqlite3_column_int(s, 20);
+  r.wallTime = sqlite3_column_double(s, 21);
+  const auto* n = sqlite3_column_text(s, 22);
+  r.notes = n ? reinterpret_cast<const char*>(n) : "";
+  return r;
+}
+
+// Reads a run and checks it against its checksum: a value edited in place or a page damaged
+// without breaking SQLite's structure is refused, never used.
+CaptiveRun readRun(sqlite3_stmt* s, std::int64_t campaign, const std::string& file) {
+  CaptiveRun r = readRunColumns(s, file);
+  const std::int64_t id = sqlite3_column_int64(s, 23);
+  const auto* c = sqlite3_column_text(s, 24);
+  const std::string stored = c ? reinterpret_cast<const char*>(c) : "";
+  if (stored != runChecksum(campaign, r))
+    throw InputError(file, fmt::format("runs (id {})", id),
+                     stored.empty() ? "has no checksum (written outside manta)"
+                                    : "fails its checksum: edited in place or damaged (manta db check lists such runs; "
+                                      "delete the row to have the run computed again)");
+  return r;
+}
 }  // namespace
 
 struct Database::Impl {
@@ -83,6 +128,7 @@ Database::Database(const std::filesystem::path& file) : impl_(std::make_unique<I
     throw InputError(impl_->file, "(database)", msg);
   }
   sqlite3_busy_timeout(impl_->db, 10000);
+  bool upgradeFrom1 = false;
   try {
     // A damaged page or an edit that broke the file's structure is found before anything is read.
     {
@@ -108,13 +154,22 @@ Database::Database(const std::filesystem::path& file) : impl_(std::make_unique<I
                   impl_->file);
       if (sqlite3_step(q.s) == SQLITE_ROW) {
         const std::string v = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
-        if (v != std::to_string(kSchemaVersion))
+        if (v == "1")
+          upgradeFrom1 = true;
+        else if (v != std::to_string(kSchemaVersion))
           throw InputError(
               impl_->file, "schema_version",
               "database schema version " + v + "; this manta reads version " + std::to_string(kSchemaVersion));
       }
     }
     impl_->exec("BEGIN IMMEDIATE");
+    if (upgradeFrom1) {
+      // Version 1 had no run checksums: add the column and seal the runs as they are now (an
+      // edit made before the upgrade cannot be told from the original).
+      impl_->exec("ALTER TABLE runs ADD COLUMN checksum TEXT");
+      sealRuns();
+      impl_->exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+    }
     impl_->exec(kSchema);
     impl_->exec(
         ("INSERT OR IGNORE INTO meta (key, value) VALUES ('schema_version', '" + std::to_string(kSchemaVersion) + "')")
@@ -151,8 +206,19 @@ Database::Summary Database::summary() const {
       s.integrity += (s.integrity.empty() ? "" : "; ") + std::string(r ? r : "?");
     }
   }
+  {
+    const std::string sql = std::string("SELECT ") + kCheckedRunColumns + ", campaign FROM runs ORDER BY id";
+    Statement q(impl_->db, sql.c_str(), impl_->file);
+    while (sqlite3_step(q.s) == SQLITE_ROW) {
+      try {
+        readRun(q.s, sqlite3_column_int64(q.s, 25), impl_->file);
+      } catch (const InputError&) {
+        s.badRuns.push_back(sqlite3_column_int64(q.s, 23));
+      }
+    }
+  }
   Statement q(impl_->db,
-              "SELECT c.id, c.vehicle, c.solver, c.settings, c.created, "
+              "SELECT c.id, c.vehicle, c.solver, c.settings, c.created, c.geometry_hash, "
               "(SELECT count(*) FROM runs r WHERE r.campaign = c.id), "
               "(SELECT count(*) FROM failures f WHERE f.campaign = c.id), "
               "(SELECT count(*) FROM fits t WHERE t.campaign = c.id) FROM campaigns c ORDER BY c.id",
@@ -168,9 +234,10 @@ Database::Summary Database::summary() const {
     c.solver = text(2);
     c.settings = text(3);
     c.created = text(4);
-    c.runs = sqlite3_column_int(q.s, 5);
-    c.failures = sqlite3_column_int(q.s, 6);
-    c.fits = sqlite3_column_int(q.s, 7);
+    c.geometryHash = text(5);
+    c.runs = sqlite3_column_int(q.s, 6);
+    c.failures = sqlite3_column_int(q.s, 7);
+    c.fits = sqlite3_column_int(q.s, 8);
     s.campaigns.push_back(c);
   }
   return s;
@@ -197,43 +264,50 @@ std::int64_t Database::campaign(const std::string& vehicle, const std::string& h
   return sqlite3_column_int64(q.s, 0);
 }
 
-namespace {
-constexpr const char* kRunColumns =
-    "test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes, X, Y, Z, K, M, N, "
-    "Xp, Yp, Zp, Kp, Mp, Np, panels, wall_time, notes";
-CaptiveRun readRun(sqlite3_stmt* s, const std::string& file) {
-  CaptiveRun r;
-  const std::string name = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
-  const auto test = captiveTestFromString(name);
-  if (!test) throw InputError(file, "runs.test", "unknown test \"" + name + "\" (known: " + captiveTestNames() + ")");
-  auto& k = r.condition;
-  k.test = *test;
-  double* c[7] = {&k.speed, &k.drift, &k.incidence, &k.armRadius, &k.rudder, &k.sternPlanes, &k.bowPlanes};
-  for (int k = 0; k < 7; ++k) *c[k] = sqlite3_column_double(s, 1 + k);
-  for (int k = 0; k < 6; ++k) r.loads[k] = sqlite3_column_double(s, 8 + k);
-  for (int k = 0; k < 6; ++k) r.prime[k] = sqlite3_column_double(s, 14 + k);
-  r.panels = sqlite3_column_int(s, 20);
-  r.wallTime = sqlite3_column_double(s, 21);
-  const auto* n = sqlite3_column_text(s, 22);
-  r.notes = n ? reinterpret_cast<const char*>(n) : "";
-  return r;
+std::string runChecksum(std::int64_t campaign, const CaptiveRun& r) {
+  // Doubles in their shortest round-trip form: the text is the same exactly when the values are.
+  const auto& c = r.condition;
+  std::string text = fmt::format("{}|{}|{}|{}|{}|{}|{}|{}|{}", campaign, toString(c.test), c.speed, c.drift,
+                                 c.incidence, c.armRadius, c.rudder, c.sternPlanes, c.bowPlanes);
+  for (int k = 0; k < 6; ++k) text += fmt::format("|{}", r.loads[k]);
+  for (int k = 0; k < 6; ++k) text += fmt::format("|{}", r.prime[k]);
+  text += fmt::format("|{}|{}|", r.panels, r.wallTime);
+  text += r.notes;
+  return fingerprint(text);
 }
-}  // namespace
+
+void Database::sealRuns() {
+  std::vector<std::pair<std::int64_t, std::string>> sums;
+  {
+    const std::string sql = std::string("SELECT ") + kRunColumns + ", id, campaign FROM runs";
+    Statement q(impl_->db, sql.c_str(), impl_->file);
+    while (sqlite3_step(q.s) == SQLITE_ROW)
+      sums.emplace_back(sqlite3_column_int64(q.s, 23),
+                        runChecksum(sqlite3_column_int64(q.s, 24), readRunColumns(q.s, impl_->file)));
+  }
+  for (const auto& [id, sum] : sums) {
+    Statement u(impl_->db, "UPDATE runs SET checksum = ? WHERE id = ?", impl_->file);
+    sqlite3_bind_text(u.s, 1, sum.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int64(u.s, 2, id);
+    impl_->step(u);
+  }
+}
 
 std::optional<CaptiveRun> Database::findRun(std::int64_t campaign, const CaptiveCondition& c) const {
-  const std::string sql = std::string("SELECT ") + kRunColumns +
+  const std::string sql = std::string("SELECT ") + kCheckedRunColumns +
                           " FROM runs WHERE campaign = ? AND test = ? AND speed = ? AND drift = ? AND incidence = ? "
                           "AND arm_radius = ? AND rudder = ? AND stern_planes = ? AND bow_planes = ?";
   Statement q(impl_->db, sql.c_str(), impl_->file);
   sqlite3_bind_int64(q.s, 1, campaign);
   Impl::bindCondition(q.s, 2, c);
   if (sqlite3_step(q.s) != SQLITE_ROW) return std::nullopt;
-  return readRun(q.s, impl_->file);
+  return readRun(q.s, campaign, impl_->file);
 }
 
 void Database::insertRun(std::int64_t campaign, const CaptiveRun& r) {
-  const std::string sql = std::string("INSERT OR IGNORE INTO runs (campaign, ") + kRunColumns +
-                          ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
+  const std::string sql =
+      std::string("INSERT OR IGNORE INTO runs (campaign, ") + kRunColumns +
+      ", checksum) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
   Statement ins(impl_->db, sql.c_str(), impl_->file);
   sqlite3_bind_int64(ins.s, 1, campaign);
   Impl::bindCondition(ins.s, 2, r.condition);
@@ -242,6 +316,7 @@ void Database::insertRun(std::int64_t campaign, const CaptiveRun& r) {
   sqlite3_bind_int(ins.s, 22, r.panels);
   sqlite3_bind_double(ins.s, 23, r.wallTime);
   sqlite3_bind_text(ins.s, 24, r.notes.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(ins.s, 25, runChecksum(campaign, r).c_str(), -1, SQLITE_TRANSIENT);
   impl_->step(ins);  // one statement = one (autocommit) transaction
 }
 
@@ -265,11 +340,11 @@ std::vector<std::string> Database::failures(std::int64_t campaign) const {
 }
 
 std::vector<CaptiveRun> Database::runs(std::int64_t campaign) const {
-  const std::string sql = std::string("SELECT ") + kRunColumns + " FROM runs WHERE campaign = ? ORDER BY id";
+  const std::string sql = std::string("SELECT ") + kCheckedRunColumns + " FROM runs WHERE campaign = ? ORDER BY id";
   Statement q(impl_->db, sql.c_str(), impl_->file);
   sqlite3_bind_int64(q.s, 1, campaign);
   std::vector<CaptiveRun> out;
-  while (sqlite3_step(q.s) == SQLITE_ROW) out.push_back(readRun(q.s, impl_->file));
+  while (sqlite3_step(q.s) == SQLITE_ROW) out.push_back(readRun(q.s, campaign, impl_->file));
   return out;
 }
 

@@ -53,16 +53,41 @@ std::string vehicleFingerprint(const std::filesystem::path& vehicleFile) {
   return coefficients::fingerprint(text);
 }
 
+std::string CampaignIdentity::key() const {
+  std::string text = geometryHash;
+  for (const auto* part : {&solver, &settings}) {
+    text += '|';
+    text += *part;
+  }
+  return coefficients::fingerprint(text);
+}
+
+CampaignIdentity panelIdentity(const std::string& geometryHash, const cfd::VehicleFile& vf,
+                               const cfd::PanelCaptiveOptions& options) {
+  return {vf.vehicle.name, geometryHash, "panel", campaignSettings(options, vf.reference)};
+}
+
+CampaignIdentity foamIdentity(const std::string& geometryHash, const cfd::VehicleFile& vf,
+                              const cfd::OpenFoamOptions& options, int stlPanels) {
+  return {vf.vehicle.name, geometryHash, "openfoam", campaignSettings(options, stlPanels, vf.reference)};
+}
+
+cfd::CaptiveStore captiveStore(coefficients::Database* db, const CampaignIdentity& id) {
+  cfd::CaptiveStore store;
+  store.database = db;
+  if (db) store.campaign = db->campaign(id.vehicle, id.geometryHash, id.solver, id.settings);
+  store.key = id.key();
+  return store;
+}
+
 std::int64_t panelCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
                            const cfd::VehicleFile& vf, const cfd::PanelCaptiveOptions& options) {
-  return db.campaign(vf.vehicle.name, vehicleFingerprint(vehicleFile), "panel",
-                     campaignSettings(options, vf.reference));
+  return captiveStore(&db, panelIdentity(vehicleFingerprint(vehicleFile), vf, options)).campaign;
 }
 
 std::int64_t foamCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
                           const cfd::VehicleFile& vf, const cfd::OpenFoamOptions& options, int stlPanels) {
-  return db.campaign(vf.vehicle.name, vehicleFingerprint(vehicleFile), "openfoam",
-                     campaignSettings(options, stlPanels, vf.reference));
+  return captiveStore(&db, foamIdentity(vehicleFingerprint(vehicleFile), vf, options, stlPanels)).campaign;
 }
 
 void requireUndeflected(const std::filesystem::path& file, const cfd::VehicleFile& vf) {

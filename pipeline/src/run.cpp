@@ -46,7 +46,7 @@ RunSummary run(const RunOptions& o) {
   if (o.panels > 0) opt.mesh = cfd::MeshOptions::forPanelCount(vf.vehicle, o.panels);
   auto solver = cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
   co::Database db(s.database);
-  const cfd::CaptiveStore store{&db, panelCampaign(db, o.vehicleFile, vf, opt)};
+  const cfd::CaptiveStore store = captiveStore(&db, panelIdentity(vehicleFingerprint(o.vehicleFile), vf, opt));
   info(fmt::format("[1/4] {}: captive tests (seed matrix + slow arms), embedded panel solver, L = {} m, origin {} m\n",
                    vf.vehicle.name, vf.reference.length, vf.reference.originAftOfNose));
   s.batch = cfd::runMatrix(*solver, cfd::embeddedMatrix(vf.reference.length), s.captiveCsv, store, say);

@@ -211,13 +211,9 @@ void bindCaptive(py::module_& m) {
             const std::filesystem::path csv = csvPath.value_or(std::filesystem::path());
             const MessageHandler handler = messageHandler(progress);
             std::unique_ptr<co::Database> db;
-            cfd::CaptiveStore store;
-            if (database) {
-              db = std::make_unique<co::Database>(*database);
-              const auto& vf = s.vehicle->file;
-              store = {db.get(), db->campaign(vf.vehicle.name, co::fingerprint(s.vehicle->text), "panel",
-                                              pipeline::campaignSettings(s.options, vf.reference))};
-            }
+            if (database) db = std::make_unique<co::Database>(*database);
+            const cfd::CaptiveStore store = pipeline::captiveStore(
+                db.get(), pipeline::panelIdentity(co::fingerprint(s.vehicle->text), s.vehicle->file, s.options));
             py::gil_scoped_release release;
             return cfd::runMatrix(*s.solver, matrix, csv, store, handler);
           },

@@ -12,6 +12,9 @@
 
 #include "manta/cfd/panel_method.hpp"
 #include "manta/cfd/viscous.hpp"
+#include "manta/coefficients/database.hpp"
+#include "manta/common/files.hpp"
+#include "manta/common/input_error.hpp"
 #include "manta/common/units.hpp"
 #include "test_support.hpp"
 
@@ -98,7 +101,7 @@ TEST(Captive, FittedBareHullCoefficientsAreMunkAndCrossFlow) {
   const auto results = runMatrix(*solver, sweep, "").runs;
   manta::coefficients::ExtractionOptions o;
   o.length = kRef.length;
-  const auto fitted = manta::coefficients::extractCoefficients(CaptiveTable{"AFF-1 drift", results}, o);
+  const auto fitted = manta::coefficients::extractCoefficients(CaptiveTable{"AFF-1 drift", results, {}}, o);
   const auto MA = *solver->addedMass();
   const double q3 = 0.5 * kRef.rho * std::pow(kRef.length, 3);
   double Nv = NAN, Yv = NAN, Yvv = NAN;
@@ -140,13 +143,14 @@ TEST(Captive, InterruptedBatchResumesFromTheDatabase) {
   const std::string file = testing::TempDir() + "/resume_batch.db";
   for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(file + ext);
   manta::coefficients::Database db(file);
-  const CaptiveStore store{&db, db.campaign("test", "hash", "flaky", "")};
+  const CaptiveStore store{&db, db.campaign("test", "hash", "flaky", ""), {}};
   const auto matrix = seedMatrix();
   FlakySolver first(20);
   EXPECT_THROW(runMatrix(first, matrix, "", store), std::runtime_error);
   EXPECT_EQ(db.runs(store.campaign).size(), 19u);  // the 19 finished runs are kept
   FlakySolver second(1000);
   const std::string csv = testing::TempDir() + "/resume_batch.csv";
+  std::filesystem::remove(csv);
   const auto batch = runMatrix(second, matrix, csv, store);
   const auto& results = batch.runs;
   EXPECT_EQ(batch.served, 19);
@@ -160,6 +164,73 @@ TEST(Captive, InterruptedBatchResumesFromTheDatabase) {
   EXPECT_EQ(lines, int(matrix.size()) + 1);
   FlakySolver third(1);  // would fail at once: everything must come from the database
   EXPECT_EQ(runMatrix(third, matrix, "", store).served, int(matrix.size()));
+}
+
+// captive.csv never mixes campaigns or loses batches: without a database a batch of another
+// campaign (vehicle, settings) is refused before it runs, one of the same campaign appends, a row
+// torn by a kill is cut off; with a database the file is the whole campaign, earlier batches
+// included; a file of an older layout is kept aside; a file mixing campaigns is refused by the reader.
+TEST(Captive, CaptiveCsvNeverMixesCampaignsOrLosesBatches) {
+  const std::string csv = testing::TempDir() + "/campaign_batch.csv";
+  for (const auto& f : {csv, csv + ".1.old"}) std::filesystem::remove(f);
+  auto matrix = seedMatrix();
+  matrix.resize(6);
+  FlakySolver solver(1000);
+  CaptiveStore a, b;
+  a.key = "aaaaaaaaaaaaaaaa";
+  b.key = "bbbbbbbbbbbbbbbb";
+  runMatrix(solver, {matrix[0], matrix[1]}, csv, a);
+  runMatrix(solver, {matrix[2]}, csv, a);  // the same campaign appends
+  EXPECT_EQ(manta::coefficients::readCaptiveCsv(csv).runs.size(), 3u);
+  EXPECT_EQ(manta::coefficients::readCaptiveCsv(csv).campaign, a.key);
+  const int before = solver.calls;
+  try {
+    runMatrix(solver, {matrix[3]}, csv, b);
+    ADD_FAILURE() << "a batch of another campaign was appended";
+  } catch (const manta::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("campaign_batch.csv: campaign: holds runs of campaign \"aaaaaaaaaaaaaaaa\""),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(solver.calls, before);  // refused before anything ran
+  // A kill in the middle of a row: the torn row is dropped, the batch appends after the last whole one.
+  {
+    std::ofstream out(csv, std::ios::app);
+    out << "drift,3,4";
+  }
+  runMatrix(solver, {matrix[3]}, csv, a);
+  EXPECT_EQ(manta::coefficients::readCaptiveCsv(csv).runs.size(), 4u);
+  // A hand-mixed file is refused by the reader, naming the line.
+  {
+    std::string text = manta::readTextFile(csv);
+    const auto last = text.rfind(a.key);
+    text.replace(last, a.key.size(), b.key);
+    manta::writeFileAtomic(csv, text);
+  }
+  try {
+    manta::coefficients::readCaptiveCsv(csv);
+    ADD_FAILURE() << "a mixture of campaigns was read";
+  } catch (const manta::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 5, campaign: \"bbbbbbbbbbbbbbbb\" differs from \"aaaaaaaaaaaaaaaa\""),
+              std::string::npos)
+        << e.what();
+  }
+  // An older layout (no campaign column) is kept aside, not appended to or lost.
+  manta::writeFileAtomic(csv, "test,speed_m_s\nstraight,3\n");
+  runMatrix(solver, {matrix[0]}, csv, a);
+  EXPECT_EQ(manta::readTextFile(csv + ".1.old"), "test,speed_m_s\nstraight,3\n");
+  EXPECT_EQ(manta::coefficients::readCaptiveCsv(csv).runs.size(), 1u);
+  // With a database: two batches of one campaign, the file ends with both.
+  std::filesystem::remove(csv);
+  const std::string dbFile = testing::TempDir() + "/campaign_batch.db";
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(dbFile + ext);
+  manta::coefficients::Database db(dbFile);
+  CaptiveStore stored{&db, db.campaign("test", "hash", "flaky", ""), a.key};
+  runMatrix(solver, {matrix[0], matrix[1], matrix[2]}, csv, stored);
+  runMatrix(solver, {matrix[4]}, csv, stored);
+  const auto table = manta::coefficients::readCaptiveCsv(csv);
+  EXPECT_EQ(table.runs.size(), 4u);
+  EXPECT_EQ(table.campaign, a.key);
 }
 
 TEST(Captive, BatchWritesRowsAsItGoes) {
@@ -191,7 +262,7 @@ TEST(Captive, BareHullViscousLiftGivesSideForceAndYawDamping) {
   manta::coefficients::ExtractionOptions eo;
   eo.length = kRef.length;
   std::map<std::string, double> c;
-  for (const auto& f : manta::coefficients::extractCoefficients(CaptiveTable{"AFF-1", results}, eo))
+  for (const auto& f : manta::coefficients::extractCoefficients(CaptiveTable{"AFF-1", results, {}}, eo))
     c[f.name] = f.value;
   const auto& hull = *v.hull;
   const double x0 = hopkinsSeparationStation(hull), S0 = M_PI * std::pow(hull.radius(x0), 2);
@@ -233,7 +304,7 @@ TEST(Captive, RotarySlopesAreCentredDifferencesOfSlowArms) {
   manta::coefficients::ExtractionOptions eo;
   eo.length = kRef.length;
   std::map<std::string, double> fit;
-  for (const auto& f : manta::coefficients::extractCoefficients(CaptiveTable{"AFF-8 arms", results}, eo))
+  for (const auto& f : manta::coefficients::extractCoefficients(CaptiveTable{"AFF-8 arms", results, {}}, eo))
     fit[f.name] = f.value;
   auto centred = [&](CaptiveTest test, int load) {
     double plus = NAN, minus = NAN;

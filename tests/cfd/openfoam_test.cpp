@@ -12,6 +12,8 @@
 
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/database.hpp"
+#include "manta/common/files.hpp"
+#include "manta/common/input_error.hpp"
 #include "test_support.hpp"
 
 using namespace manta::cfd;
@@ -178,7 +180,7 @@ TEST(OpenFoamChain, SphereDragAtReynolds100) {
   o.workDir = work / "cases";
   auto solver = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 6000), o, vf.reference);
   manta::coefficients::Database db((work / "manta.db").string());
-  const CaptiveStore store{&db, db.campaign("sphere", "hash", "openfoam", "coarse laminar")};
+  const CaptiveStore store{&db, db.campaign("sphere", "hash", "openfoam", "coarse laminar"), {}};
   const std::vector<CaptiveCondition> m = {{CaptiveTest::Straight, 1.0}};
   const auto batch = runMatrix(*solver, m, "", store);
   const auto& r = batch.runs;
@@ -230,7 +232,7 @@ TEST(OpenFoamChain, FailedRunIsRecordedAndTheOthersGoOn) {
   o.mode = OpenFoamOptions::Mode::Run;
   auto solver = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 2000), o, vf.reference);
   manta::coefficients::Database db((work / "manta.db").string());
-  const CaptiveStore store{&db, db.campaign("sphere", "hash", "openfoam", "coarse laminar")};
+  const CaptiveStore store{&db, db.campaign("sphere", "hash", "openfoam", "coarse laminar"), {}};
   const auto ran = runMatrix(*solver, m, "", store);
   const auto& r = ran.runs;
   failures = ran.failures;
@@ -254,4 +256,45 @@ TEST(OpenFoamChain, FailedRunIsRecordedAndTheOthersGoOn) {
   EXPECT_DOUBLE_EQ(c[0].loads[0], r[0].loads[0]);
   ASSERT_EQ(failures.size(), 1u);
   EXPECT_TRUE(failures[0].pending);
+}
+
+// Cases carry their campaign key (.manta_campaign): preparing or collecting another campaign in
+// the same work folder is refused, so one vehicle's forces are never filed under another's; a
+// case without the stamp (an older manta's, or hand-made) is refused too.
+TEST(OpenFoamChain, AWorkFolderOfAnotherCampaignIsRefused) {
+  const auto vf = readVehicleFile(manta::test::sourcePath("data/geometry/sphere_re100.toml"));
+  const fs::path work = freshDir("foam_campaign");
+  OpenFoamOptions o;
+  o.turbulent = false;
+  o.workDir = work / "cases";
+  o.mode = OpenFoamOptions::Mode::Prepare;
+  o.campaignKey = "aaaaaaaaaaaaaaaa";
+  const std::vector<CaptiveCondition> m = {{CaptiveTest::Straight, 0.5}};
+  const auto stl = MeshOptions::forPanelCount(vf.vehicle, 2000);
+  writeFoamCampaignScripts(o, m);
+  EXPECT_EQ(runMatrix(*makeOpenFoamCaptiveSolver(vf.vehicle, stl, o, vf.reference), m, "").pending(), 1);
+  const fs::path caseDir = o.workDir / foamCaseName(m[0]);
+  EXPECT_EQ(manta::readTextFile(caseDir / ".manta_campaign"), "aaaaaaaaaaaaaaaa\n");
+  // The same campaign again: reused.
+  EXPECT_EQ(runMatrix(*makeOpenFoamCaptiveSolver(vf.vehicle, stl, o, vf.reference), m, "").pending(), 1);
+  auto refused = [&](OpenFoamOptions::Mode mode, const std::string& key, const std::string& pattern) {
+    OpenFoamOptions other = o;
+    other.mode = mode;
+    other.campaignKey = key;
+    try {
+      runMatrix(*makeOpenFoamCaptiveSolver(vf.vehicle, stl, other, vf.reference), m, "");
+      ADD_FAILURE() << "a case of another campaign was used";
+    } catch (const manta::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(pattern), std::string::npos) << e.what();
+    }
+  };
+  const std::string another =
+      "holds cases of campaign \"aaaaaaaaaaaaaaaa\", this batch is campaign \"bbbbbbbbbbbbbbbb\"";
+  refused(OpenFoamOptions::Mode::Prepare, "bbbbbbbbbbbbbbbb", another);
+  refused(OpenFoamOptions::Mode::Collect, "bbbbbbbbbbbbbbbb", another);
+  OpenFoamOptions top = o;
+  top.campaignKey = "bbbbbbbbbbbbbbbb";
+  EXPECT_THROW(writeFoamCampaignScripts(top, m), manta::InputError);
+  fs::remove(caseDir / ".manta_campaign");
+  refused(OpenFoamOptions::Mode::Collect, "aaaaaaaaaaaaaaaa", "missing: ");
 }

@@ -99,7 +99,7 @@ TEST(Database, ForeignFilesAreRefused) {
       EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
     }
   };
-  refuses(f, "old.db: schema_version: database schema version 0; this manta reads version 1");
+  refuses(f, "old.db: schema_version: database schema version 0; this manta reads version 2");
   const std::string other = freshFile("other.db");
   ASSERT_EQ(sqlite3_open(other.c_str(), &raw), SQLITE_OK);
   sqlite3_exec(raw, "CREATE TABLE t (x)", nullptr, nullptr, nullptr);
@@ -142,4 +142,64 @@ TEST(Database, ACopyOfTheFileAloneHoldsEveryRunAndDamageIsRefused) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), copy);
   }
+}
+
+// A run edited in place (a load changed with the sqlite3 shell) keeps SQLite's structure intact,
+// so quick_check passes; its checksum does not: reading it is refused by id, db check lists it.
+TEST(Database, ARunEditedInPlaceIsRefusedByItsChecksum) {
+  const std::string f = freshFile("edited.db");
+  std::int64_t c = 0;
+  {
+    Database db(f);
+    c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
+    db.insertRun(c, run(CaptiveTest::Drift, 0.05, 0.002));
+    db.insertRun(c, run(CaptiveTest::Drift, 0.10, 0.004));
+    EXPECT_TRUE(db.summary().badRuns.empty());
+  }
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(f.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "UPDATE runs SET Yp = 0.0041 WHERE drift = 0.10", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(raw);
+  Database db(f);
+  const auto s = db.summary();
+  EXPECT_EQ(s.integrity, "ok");
+  ASSERT_EQ(s.badRuns.size(), 1u);
+  EXPECT_EQ(s.badRuns[0], 2);
+  CaptiveCondition q;
+  q.test = CaptiveTest::Drift;
+  q.speed = 3.0;
+  q.drift = 0.05;
+  EXPECT_TRUE(db.findRun(c, q).has_value());  // the untouched run is still served
+  q.drift = 0.10;
+  try {
+    db.findRun(c, q);
+    ADD_FAILURE() << "an edited run was served";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("edited.db: runs \\(id 2\\): fails its checksum"))) << e.what();
+  }
+  EXPECT_THROW(db.runs(c), InputError);
+}
+
+// A version-1 database (no checksum column) is upgraded on open: its runs are sealed and read.
+TEST(Database, AVersionOneDatabaseIsUpgraded) {
+  const std::string f = freshFile("v1.db");
+  std::int64_t c = 0;
+  {
+    Database db(f);
+    c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
+    db.insertRun(c, run(CaptiveTest::Drift, 0.05, 0.002));
+  }
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(f.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw,
+                         "ALTER TABLE runs DROP COLUMN checksum; UPDATE meta SET value = '1' WHERE key = "
+                         "'schema_version'",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK)
+      << sqlite3_errmsg(raw);
+  sqlite3_close(raw);
+  Database db(f);
+  EXPECT_TRUE(db.summary().badRuns.empty());
+  ASSERT_EQ(db.runs(c).size(), 1u);
+  EXPECT_DOUBLE_EQ(db.runs(c)[0].prime[1], 0.002);
 }

@@ -167,10 +167,12 @@ std::vector<CaptiveCondition> seedMatrix();
 std::vector<CaptiveCondition> embeddedMatrix(double length);
 
 /// Where a batch keeps its runs: the coefficient database and the campaign (vehicle, geometry,
-/// solver settings) the runs belong to.
+/// solver settings) the runs belong to, and the campaign's key (pipeline/campaign.hpp), written
+/// into the captive CSV's campaign column with or without a database.
 struct CaptiveStore {
   coefficients::Database* database = nullptr;
   std::int64_t campaign = 0;
+  std::string key;
 };
 
 /// What a batch did: its runs (in matrix order; a failed or pending run is left out), how many
@@ -184,16 +186,19 @@ struct CaptiveBatch {
   int failed() const;
   int pending() const;
   /// The runs as a table for the fits (extraction.hpp), `source` naming where they came from.
-  CaptiveTable table(const std::string& source) const { return {source, runs}; }
+  CaptiveTable table(const std::string& source) const { return {source, runs, {}}; }
 };
 
-/// Runs a matrix. Without a store each run is appended to `csv` (flushed per row) when the path
-/// is not empty. With a store every run is looked up first (served from the database if it is
-/// there) and otherwise computed and stored at once, so an interrupted batch resumes where it
-/// stopped; `csv` is then written whole (atomically) at the end. A run whose solver throws
-/// CaptiveRunFailure is left out of the runs and the batch goes on: failures (not pending ones)
-/// are recorded in the database with their message. Progress (one message per run) and
-/// failures go to `messages`, which the solver's own messages go to as well.
+/// Runs a matrix. Without a database each run is appended to `csv` (flushed per row) when the
+/// path is not empty. With a database every run is looked up first (served from the database if
+/// it is there) and otherwise computed and stored at once, so an interrupted batch resumes where
+/// it stopped; `csv` is then written whole (atomically) at the end with every run of the campaign
+/// (earlier batches' too). An existing `csv` of another campaign (store.key) is refused before
+/// anything runs (InputError naming the file); one of another column layout (an older manta's) is
+/// renamed to `csv`.N.old with a warning; a last row torn by a kill is cut off before appending. A run whose solver
+/// throws CaptiveRunFailure is left out of the runs and the batch goes on: failures (not pending ones) are recorded in
+/// the database with their message. Progress (one message per run) and failures go to `messages`, which the solver's
+/// own messages go to as well.
 CaptiveBatch runMatrix(CaptiveSolver& solver, const std::vector<CaptiveCondition>& matrix,
                        const std::filesystem::path& csv, const CaptiveStore& store = {},
                        const MessageHandler& messages = {});

@@ -69,6 +69,10 @@ struct OpenFoamOptions {
   double designSpeed = 3.0;            ///< speed the first layer height is sized for [m/s]
   /// prepare: write the cases, run nothing; collect: read finished cases, run nothing.
   enum class Mode { Run, Prepare, Collect } mode = Mode::Run;
+  /// The campaign the cases belong to (pipeline's CampaignIdentity::key()): written into the work
+  /// folder and every case as .manta_campaign; a folder or case of another campaign (another
+  /// vehicle, mesh or settings) is refused instead of being reused or collected.
+  std::string campaignKey;
   void validate() const;
   /// Calls visit(name, value) for every field that changes a result (the campaign key). Not
   /// listed: the work folder, the mode and the MPI rank count, so that cases prepared here and
@@ -126,6 +130,10 @@ std::vector<Eigen::Vector3d> readFoamVectorField(const std::filesystem::path& fi
 std::unique_ptr<CaptiveSolver> makeOpenFoamCaptiveSolver(const Vehicle& vehicle, const MeshOptions& surface,
                                                          const OpenFoamOptions& options,
                                                          const CaptiveReference& reference);
+
+/// Refuses (InputError naming the file) a folder stamped with another campaign key, or an
+/// existing case without a stamp; stamps an unstamped new folder.
+void checkFoamCampaign(const std::filesystem::path& dir, const std::string& key, bool stampIfNew);
 
 /// Writes the campaign's top-level Allrun (every mesh, then every case, in order) and a README
 /// for a cluster, for the cases of `matrix`.

@@ -78,18 +78,22 @@ struct CaptiveRun {
 struct CaptiveTable {
   std::string source;  ///< file or solver name, for messages and provenance
   std::vector<CaptiveRun> runs;
+  std::string campaign;  ///< the campaign key of a manta captive CSV (empty: not recorded)
 };
 
 /// The captive CSV: header and one row per run (angles in degrees; the columns test, speed_m_s,
 /// drift_deg, incidence_deg, arm_radius_m, rudder_deg, stern_planes_deg, bow_planes_deg,
-/// X_N … N_Nm, Xp … Np, panels, wall_time_s, solver).
+/// X_N … N_Nm, Xp … Np, panels, wall_time_s, solver, campaign). `campaign` is the key of the
+/// vehicle file and solver settings the run belongs to (pipeline/campaign.hpp), so that a file
+/// never silently mixes campaigns.
 std::string captiveCsvHeader();
-std::string captiveCsvRow(const CaptiveRun& run);
+std::string captiveCsvRow(const CaptiveRun& run, std::string_view campaign = {});
 
 /// Reads a captive CSV (manta's, or measured data in its columns: the condition columns and
 /// Xp … Np are required, the dimensional loads, panels, wall_time_s and solver optional, other
 /// columns ignored). A condition repeated with identical loads (a batch run twice into one file)
-/// counts once; repeated with other loads it is an error. Throws InputError naming the file, the
+/// counts once; repeated with other loads it is an error, and so is a campaign column that
+/// changes between rows (a mixture of two campaigns). Throws InputError naming the file, the
 /// line or column and the fault (missing column, not a number, NaN, unknown test).
 CaptiveTable readCaptiveCsv(const std::filesystem::path& csv);
 

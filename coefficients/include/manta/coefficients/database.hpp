@@ -4,8 +4,10 @@
 //
 // Each run is written in its own transaction as soon as it finishes, so a batch killed at any
 // point (kill -9 included) keeps every finished run and no half-written one, and a resumed batch
-// is served the finished runs instead of recomputing them. The file carries a schema version;
-// a database of another version is refused, not altered.
+// is served the finished runs instead of recomputing them. Every run carries a checksum of its
+// condition and loads, checked whenever it is read: a run edited in place or damaged is refused.
+// The file carries a schema version; version 1 (no checksums) is upgraded on open, a database of
+// another version is refused, not altered.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +24,7 @@ namespace manta::coefficients {
 
 class Database {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;  ///< 2: runs carry a checksum (1 is upgraded on open)
 
   /// Opens (creating if needed) the database file. Throws InputError naming the file for a
   /// file that is not an SQLite database, fails SQLite's quick integrity check, or has another
@@ -61,11 +63,12 @@ class Database {
 
   struct CampaignSummary {
     std::int64_t id = 0;
-    std::string vehicle, solver, settings, created;
+    std::string vehicle, geometryHash, solver, settings, created;
     int runs = 0, failures = 0, fits = 0;
   };
   struct Summary {
-    std::string integrity;  ///< SQLite's integrity_check: "ok" or the faults found
+    std::string integrity;              ///< SQLite's integrity_check: "ok" or the faults found
+    std::vector<std::int64_t> badRuns;  ///< ids of runs failing their checksum (refused when read)
     std::vector<CampaignSummary> campaigns;
   };
   /// The full integrity check and what each campaign holds (manta db check).
@@ -74,10 +77,15 @@ class Database {
   const std::filesystem::path& file() const { return file_; }
 
  private:
+  void sealRuns();  // fills the checksum of every run (upgrade from version 1)
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::filesystem::path file_;
 };
+
+/// The checksum stored with a run: the fingerprint of its campaign, condition, loads, size, wall
+/// time and notes (doubles in shortest round-trip form).
+std::string runChecksum(std::int64_t campaign, const CaptiveRun& run);
 
 /// 64-bit FNV-1a hash of a text, as 16 hex digits (geometry and settings fingerprints).
 std::string fingerprint(const std::string& text);

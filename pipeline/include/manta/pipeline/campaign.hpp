@@ -26,6 +26,20 @@ std::string campaignSettings(const cfd::OpenFoamOptions& options, int stlPanels,
 /// Fingerprint of a vehicle file's text (geometry and reference), which identifies a campaign.
 std::string vehicleFingerprint(const std::filesystem::path& vehicleFile);
 
+/// Who a batch's runs belong to: the vehicle, its file's fingerprint, the solver and its settings.
+struct CampaignIdentity {
+  std::string vehicle, geometryHash, solver, settings;
+  /// 16 hex digits identifying the campaign without a database: written into captive.csv and
+  /// into every OpenFOAM case, so that files of two campaigns are never mixed.
+  std::string key() const;
+};
+CampaignIdentity panelIdentity(const std::string& geometryHash, const cfd::VehicleFile& vehicle,
+                               const cfd::PanelCaptiveOptions& options);
+CampaignIdentity foamIdentity(const std::string& geometryHash, const cfd::VehicleFile& vehicle,
+                              const cfd::OpenFoamOptions& options, int stlPanels);
+/// The store of a batch: the campaign in `db` (created if new; no database: campaign 0) and its key.
+cfd::CaptiveStore captiveStore(coefficients::Database* db, const CampaignIdentity& identity);
+
 /// The campaign of a panel-solver (or OpenFOAM) batch of a vehicle file in the database.
 std::int64_t panelCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
                            const cfd::VehicleFile& vehicle, const cfd::PanelCaptiveOptions& options);
