@@ -16,6 +16,8 @@ packages=(build-essential cmake pkg-config libeigen3-dev libsundials-dev libtoml
 # schema and run the Python API's pytest suite: MANTA_TEST_PACKAGES=1 adds Chromium, jsonschema
 # and pytest.
 if [ "${MANTA_TEST_PACKAGES:-0}" = 1 ]; then packages+=(chromium python3-jsonschema python3-pytest); fi
+# The fuzzing harness (scripts/fuzz.sh) builds with clang, its OpenMP and libFuzzer runtimes.
+if [ "${MANTA_FUZZ_PACKAGES:-0}" = 1 ]; then packages+=(clang libomp-dev libclang-rt-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -28,7 +30,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build "$build" -j "$(nproc)"
+# MANTA_BUILD_TARGET: build only that target (the fuzzers' build needs nothing else).
+cmake --build "$build" -j "$(nproc)" ${MANTA_BUILD_TARGET:+--target "$MANTA_BUILD_TARGET"}
 
 # The Python module (build/python/manta) of the default build: on Debian's python3 path through a
 # .pth file in its site directory for local packages, where the set-up runs as root; otherwise

@@ -134,3 +134,7 @@ add_test(NAME cli_no_injection COMMAND ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SO
 set_tests_properties(cli_no_injection PROPERTIES TIMEOUT 300)
 add_test(NAME cli_bad_options COMMAND ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/app/check_bad_options.py
   $<TARGET_FILE:manta> ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json bad_options)
+
+# The fuzzers' committed corpus (seeds and former crashes) through the same readers (fuzz/targets.hpp).
+manta_test(fuzz_corpus_test fuzz/fuzz_corpus_test.cpp)
+target_link_libraries(fuzz_corpus_test PRIVATE manta_fuzz_targets)

@@ -104,6 +104,7 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     return r;
   }
 
+  int size() override { return solverFor(0, 0, 0).solver->panelCount(); }
   std::optional<Eigen::Matrix<double, 6, 6>> addedMass() override {
     return solverFor(0, 0, 0).solver->addedMass(ref_.rho, Eigen::Vector3d(-ref_.originAftOfNose, 0, 0));
   }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/files.hpp"
 #include "manta/common/units.hpp"
 
 namespace manta::coefficients {
@@ -95,9 +96,11 @@ std::vector<std::string> splitCsv(const std::string& line) {
 }  // namespace
 
 CaptiveTable readCaptiveCsv(const std::filesystem::path& csv) {
-  const std::string file = csv.string();
-  std::ifstream in(csv);
-  if (!in) throw InputError(file, "(file)", "cannot be opened");
+  return parseCaptiveCsv(manta::readTextFile(csv), csv.string());
+}
+
+CaptiveTable parseCaptiveCsv(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line)) throw InputError(file, "(header)", "the file is empty");
   const auto header = splitCsv(line);
@@ -166,7 +169,12 @@ CaptiveTable readCaptiveCsv(const std::filesystem::path& csv) {
     for (int k = 0; k < 6; ++k) r.prime[k] = number(primes[k]);
     if (dimensional)
       for (int k = 0; k < 6; ++k) r.loads[k] = number(loadColumns[k]);
-    if (col.count("panels")) r.panels = int(number("panels"));
+    if (col.count("panels")) {
+      const double n = number("panels");
+      if (!(n >= 0 && n <= 1e9 && n == std::floor(n)))
+        throw InputError(file, where + ", panels", "must be a whole number from 0 to 1e9");
+      r.panels = int(n);
+    }
     if (col.count("wall_time_s")) r.wallTime = number("wall_time_s");
     if (col.count("solver")) r.solver = cells[col["solver"]];
     if (col.count("campaign")) {

@@ -263,11 +263,7 @@ void CoefficientSet::validate() const {
 }
 
 CoefficientSet readCoefficientSet(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "(file)", "cannot open for reading");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseCoefficientSet(ss.str(), file.string());
+  return parseCoefficientSet(manta::readTextFile(file), file.string());
 }
 
 std::string toJson(const CoefficientSet& s) {

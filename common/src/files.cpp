@@ -41,6 +41,16 @@ void writeFileAtomic(const std::filesystem::path& file, const std::string& text)
 }
 
 std::string readTextFile(const std::filesystem::path& file) {
+  namespace fs = std::filesystem;
+  // An input file named in another (a case's coefficient_set, a vehicle's base_set) could be a
+  // device or a folder: /dev/zero would be read forever. Only regular files of sane size are read.
+  std::error_code ec;
+  const auto status = fs::status(file, ec);
+  if (ec || !fs::exists(status)) throw InputError(file.string(), "(file)", "cannot be opened (no such file)");
+  if (!fs::is_regular_file(status)) throw InputError(file.string(), "(file)", "is not a regular file");
+  if (fs::file_size(file, ec) > kMaxInputFileBytes)
+    throw InputError(file.string(), "(file)",
+                     "is larger than " + std::to_string(kMaxInputFileBytes >> 20) + " MiB: not an input file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string(), "(file)", "cannot be opened");
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

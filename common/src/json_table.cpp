@@ -48,6 +48,9 @@ nlohmann::json parseJsonStrict(const std::string& text, const std::string& file)
     return json::parse(text, check);
   } catch (const json::parse_error& e) {
     throw InputError(file, "(JSON)", std::string("not valid JSON: ") + e.what());
+  } catch (const json::exception& e) {
+    // A number too large for a double (out_of_range.406) and the like (found by fuzzing).
+    throw InputError(file, "(JSON)", std::string("not readable: ") + e.what());
   }
 }
 

@@ -83,9 +83,8 @@ void bindFits(py::module_& m) {
       "assemble_set",
       [](const std::vector<co::FittedCoefficient>& fitted, PanelSolver& solver) {
         const Vehicle& v = *solver.vehicle;
-        // The solver's panel count, from a straight tow (cheap once the matrix is factorised).
-        const int panels = solver.solver->run(co::CaptiveCondition{}).panels;
-        return pipeline::embeddedCoefficientSet(v.path, v.file, fitted, *solver.solver, panels, solver.options);
+        return pipeline::embeddedCoefficientSet(v.path, v.file, fitted, *solver.solver, solver.solver->size(),
+                                                solver.options);
       },
       py::arg("fitted"), py::arg("solver"),
       "The simulator-ready set of the solver's vehicle: its file's base set (mass properties, propulsion, "

@@ -61,6 +61,8 @@ class CaptiveSolver {
   /// 6×6 added-mass matrix about the moment origin, body axes, SI (kg, kg m, kg m²), for a
   /// solver that can give it (potential flow); steady RANS cannot.
   virtual std::optional<Eigen::Matrix<double, 6, 6>> addedMass() { return std::nullopt; }
+  /// The solver's size for the undeflected vehicle (panels; 0 where it is known only per run).
+  virtual int size() { return 0; }
   /// Where the solver's progress and warnings go (meshing, running, unconverged forces).
   void setMessageHandler(MessageHandler handler) { messages_ = std::move(handler); }
 

@@ -96,5 +96,7 @@ std::string captiveCsvRow(const CaptiveRun& run, std::string_view campaign = {})
 /// changes between rows (a mixture of two campaigns). Throws InputError naming the file, the
 /// line or column and the fault (missing column, not a number, NaN, unknown test).
 CaptiveTable readCaptiveCsv(const std::filesystem::path& csv);
+/// The same from the text of a captive CSV; `file` names it in messages.
+CaptiveTable parseCaptiveCsv(const std::string& text, const std::string& file);
 
 }  // namespace manta::coefficients

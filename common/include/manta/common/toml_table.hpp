@@ -12,20 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "manta/common/files.hpp"
 #include "manta/common/input_error.hpp"
 
 namespace manta {
 
 /// Parses a TOML file; a syntax error becomes InputError(file, "(TOML)", "… (line N)").
-inline toml::table parseTomlFile(const std::filesystem::path& file) {
-  try {
-    return toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(file.string(), "(TOML)",
-                     std::string(e.description()) + " (line " + std::to_string(e.source().begin.line) + ")");
-  }
-}
-
 /// Parses TOML text; `file` names it in messages.
 inline toml::table parseToml(const std::string& text, const std::string& file) {
   try {
@@ -34,6 +26,12 @@ inline toml::table parseToml(const std::string& text, const std::string& file) {
     throw InputError(file, "(TOML)",
                      std::string(e.description()) + " (line " + std::to_string(e.source().begin.line) + ")");
   }
+}
+
+/// Parses a TOML file (read by readTextFile: a regular file of sane size); a syntax error
+/// becomes InputError(file, "(TOML)", "… (line N)").
+inline toml::table parseTomlFile(const std::filesystem::path& file) {
+  return parseToml(readTextFile(file), file.string());
 }
 
 /// A view of one TOML table (possibly absent) with its key path for messages.
