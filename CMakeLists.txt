@@ -49,6 +49,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)  # the coefficient database
 
+# The panel method's dense LU: OpenBLAS's LAPACK, linked by its own name (Debian's libopenblas-dev,
+# pthread build) rather than through the liblapack.so.3 alternative, which may be a generic
+# reference or ATLAS build several times slower.
+find_library(MANTA_OPENBLAS_LIB NAMES openblas PATHS /usr/lib/x86_64-linux-gnu/openblas-pthread
+  /usr/lib/x86_64-linux-gnu NO_DEFAULT_PATH REQUIRED)
+message(STATUS "manta: dense LU from ${MANTA_OPENBLAS_LIB}")
+
 # SUNDIALS: link the shared CVODE libraries directly (Debian's CMake package config
 # references Fortran modules and static archives that may not be installed).
 find_path(SUNDIALS_INCLUDE_DIR cvodes/cvodes.h REQUIRED)

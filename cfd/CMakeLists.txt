@@ -10,4 +10,5 @@ add_library(manta_cfd
   src/captive.cpp
   src/openfoam.cpp)
 target_include_directories(manta_cfd PUBLIC include)
-target_link_libraries(manta_cfd PUBLIC manta_coefficients Eigen3::Eigen PRIVATE PkgConfig::TOMLPP fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(manta_cfd PUBLIC manta_coefficients Eigen3::Eigen PRIVATE PkgConfig::TOMLPP fmt::fmt OpenMP::OpenMP_CXX
+  ${MANTA_OPENBLAS_LIB})

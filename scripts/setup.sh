@@ -9,6 +9,7 @@ mkdir -p "$build" && build="$(cd "$build" && pwd)"
 
 packages=(build-essential cmake pkg-config libeigen3-dev libsundials-dev libtomlplusplus-dev nlohmann-json3-dev
           libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libsqlite3-dev
+          libopenblas-dev  # the panel method's dense LU (OpenBLAS's LAPACK)
           openfoam openmpi-bin  # OpenFOAM v1912: the RANS back end (manta captive --solver openfoam)
           python3 python3-matplotlib  # the report renderer (manta report)
           python3-dev pybind11-dev python3-numpy)  # the Python module (import manta)

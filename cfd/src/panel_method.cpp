@@ -1,5 +1,7 @@
 #include "manta/cfd/panel_method.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -50,18 +52,102 @@ TriangleInfluence triangleInfluence(const Eigen::Vector3d& p, const Eigen::Vecto
   return out;
 }
 
+// LAPACK's LU (OpenBLAS, linked explicitly: about twice Eigen's blocked LU on this hardware, and
+// its threads fall back to one core's speed under load where Eigen's OpenMP LU got slower).
+extern "C" {
+void dgetrf_(const int* m, const int* n, double* a, const int* lda, int* ipiv, int* info);
+void dgetrs_(const char* trans, const int* n, const int* nrhs, const double* a, const int* lda, const int* ipiv,
+             double* b, const int* ldb, int* info, std::size_t transLength);
+}
+
+namespace {
+// A dense LU factorisation held in place: the matrix's own storage becomes the factors, so
+// factorising needs no second N × N copy.
+class DenseLu {
+ public:
+  void compute(Eigen::MatrixXd&& A) {
+    lu_ = std::move(A);
+    const int n = int(lu_.rows());
+    pivots_.resize(n);
+    int info = 0;
+    if (n > 0) dgetrf_(&n, &n, lu_.data(), &n, pivots_.data(), &info);
+    if (info != 0)
+      throw std::runtime_error(
+          fmt::format("panel method: the influence matrix is singular (LAPACK dgetrf, info {})", info));
+  }
+  Eigen::MatrixXd solve(Eigen::MatrixXd b) const {
+    const int n = int(lu_.rows()), nrhs = int(b.cols());
+    int info = 0;
+    if (n > 0 && nrhs > 0) dgetrs_("N", &n, &nrhs, lu_.data(), &n, pivots_.data(), b.data(), &n, &info, 1);
+    return b;
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    Eigen::MatrixXd x = b;
+    return solve(std::move(x)).col(0);
+  }
+
+ private:
+  Eigen::MatrixXd lu_;
+  std::vector<int> pivots_;
+};
+}  // namespace
+
 struct PanelSolver::Impl {
   SurfaceMesh mesh;         // a copy: the solver outlives the caller's mesh
   std::vector<int> panels;  // mesh panel indices used (wetted parts)
   std::vector<Eigen::Vector3d> centroid, normal;
   std::vector<double> area;
   Eigen::MatrixXd S;  // source influence
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  // Influence matrix without the wakes (lifting geometries only) and its factorisation, made
-  // on first use by addedMass().
-  Eigen::MatrixXd bodyOnly;
-  mutable Eigen::PartialPivLU<Eigen::MatrixXd> bodyOnlyLu;
-  mutable std::once_flag bodyOnlyFactorised;
+  DenseLu lu;         // the influence matrix with the Kutta wakes, A = A_body − U K
+  // Solves with the matrix without the wakes, A_body = A + U K (U = wakeBase, K: φ ↦ Δφ at the
+  // trailing edges), by Woodbury on the one factorisation: A_body⁻¹ b = x − Z_b C_b⁻¹ K x with
+  // x = A⁻¹ b, Z_b = A⁻¹ U (m solves) and C_b = I + K Z_b, made on first use (added masses and
+  // reduced circulation).
+  // The potentials of the six unit motions (u, v, w, p, q, r about `basisOrigin`) with the
+  // body-axis Kutta wakes (kuttaBasis) and without wakes (bodyBasis: the radiation potentials
+  // of the added masses), and the body-only response to unit wake strengths (bodyWakeResponse
+  // = A_body⁻¹ U). σ is linear in the motion, σ_i = n_i·V + ((c_i − o) × n_i)·Ω, so a run
+  // with the panels' own normals and body-axis wakes costs O(N) instead of two N² solves.
+  mutable std::mutex basisMutex;
+  mutable bool haveBasis = false;
+  mutable Eigen::Vector3d basisOrigin = Eigen::Vector3d::Zero();
+  mutable Eigen::MatrixXd kuttaBasis, bodyBasis, bodyWakeResponse;
+  Eigen::MatrixXd generalisedNormals(const Eigen::Vector3d& origin) const {
+    const int N = int(normal.size());
+    Eigen::MatrixXd Ngen(N, 6);  // (n, (c − o) × n)
+    for (int i = 0; i < N; ++i) {
+      Ngen.block<1, 3>(i, 0) = normal[i].transpose();
+      Ngen.block<1, 3>(i, 3) = (centroid[i] - origin).cross(normal[i]).transpose();
+    }
+    return Ngen;
+  }
+  void ensureBasis(const Eigen::Vector3d& origin) const {
+    std::lock_guard<std::mutex> lock(basisMutex);
+    if (haveBasis && basisOrigin == origin) return;
+    const Eigen::MatrixXd rhs = -(S * generalisedNormals(origin));
+    kuttaBasis = lu.solve(Eigen::MatrixXd(rhs));
+    bodyBasis = solveBodyOnly(rhs);
+    if (bodyWakeResponse.cols() != int(wakes.size())) bodyWakeResponse = solveBodyOnly(wakeBase);
+    basisOrigin = origin;
+    haveBasis = true;
+  }
+  mutable Eigen::MatrixXd bodyZ;
+  mutable Eigen::PartialPivLU<Eigen::MatrixXd> bodyCapacitance;
+  mutable std::once_flag bodyOnlyReady;
+  Eigen::MatrixXd solveBodyOnly(const Eigen::MatrixXd& b) const {
+    const int m = int(wakes.size());
+    Eigen::MatrixXd x = lu.solve(Eigen::MatrixXd(b));
+    if (m == 0) return x;
+    std::call_once(bodyOnlyReady, [&] {
+      bodyZ = lu.solve(Eigen::MatrixXd(wakeBase));
+      Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m, m);
+      for (int j = 0; j < m; ++j) C.row(j) += bodyZ.row(wakes[j].upper) - bodyZ.row(wakes[j].lower);
+      bodyCapacitance.compute(C);
+    });
+    Eigen::MatrixXd kx(m, x.cols());
+    for (int j = 0; j < m; ++j) kx.row(j) = x.row(wakes[j].upper) - x.row(wakes[j].lower);
+    return x - bodyZ * bodyCapacitance.solve(kx);
+  }
   // Least-squares surface-gradient operators: for each panel its neighbours and the 3×k
   // matrix mapping neighbour differences (φ_k − φ_i) to the tangential gradient.
   std::vector<std::vector<int>> neighbours;
@@ -349,8 +435,7 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh, WakeModel wake) : impl_(std::m
   }
   // Wakes: constant-strength doublet strips from each trailing-edge segment straight aft.
   // The added masses are those of the impulsive start, before any vorticity is shed, so they
-  // come from the matrix without the wakes: keep it when there are any.
-  if (!mesh.trailingEdges.empty()) I.bodyOnly = A;
+  // come from the matrix without the wakes (solveBodyOnly).
   Eigen::Vector3d lo = mesh.vertices[0], hi = mesh.vertices[0];
   for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   I.extent = (hi - lo).norm();
@@ -386,7 +471,7 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh, WakeModel wake) : impl_(std::m
       }
     for (const auto& [x, r] : station) I.hullX.push_back(x), I.hullR.push_back(r);
   }
-  I.lu.compute(A);
+  I.lu.compute(std::move(A));
 
   // Neighbours: panels sharing a vertex.
   std::vector<std::vector<int>> byVertex(mesh.vertices.size());
@@ -424,7 +509,7 @@ int PanelSolver::panelCount() const { return int(impl_->panels.size()); }
 const SurfaceMesh& PanelSolver::mesh() const { return impl_->mesh; }
 
 Eigen::VectorXd PanelSolver::solve(const Eigen::VectorXd& dphidn) const {
-  return impl_->lu.solve(-(impl_->S * dphidn));
+  return impl_->lu.solve(Eigen::VectorXd(-(impl_->S * dphidn)));
 }
 
 PanelSolver::FlowSolution PanelSolver::uniformFlow(const Eigen::Vector3d& V) const {
@@ -465,8 +550,17 @@ PanelSolver::FlowSolution PanelSolver::steadyMotion(const Eigen::Vector3d& V, co
     sigma[i] = (normals ? (*normals)[i] : I.normal[i]).dot(VB[i]);
   }
   FlowSolution f;
-  f.phi = solve(sigma);
   const bool aligned = I.alignsWakes(V, Omega);
+  // The panels' own normals and body-axis wakes: the solution is the unit motions' combination.
+  const bool basis = !normals && !aligned;
+  Eigen::Matrix<double, 6, 1> motion;
+  motion << V, Omega;
+  if (basis) {
+    I.ensureBasis(origin);
+    f.phi = I.kuttaBasis * motion;
+  } else {
+    f.phi = solve(sigma);
+  }
   Impl::Stencils stencils;
   const int m = int(I.wakes.size());
   Eigen::MatrixXd W;  // the moved wakes' influences (onset-flow wakes only)
@@ -478,7 +572,7 @@ PanelSolver::FlowSolution PanelSolver::steadyMotion(const Eigen::Vector3d& V, co
     W.resize(N, m);
     for (int j = 0; j < m; ++j) W.col(j) = I.stripInfluence(strips[j].a, strips[j].b, I.wakes[j].normal);
     stencils = I.cutStencils(W);
-    const Eigen::MatrixXd Z = I.lu.solve(I.wakeBase - W);
+    const Eigen::MatrixXd Z = I.lu.solve(Eigen::MatrixXd(I.wakeBase - W));
     Eigen::MatrixXd capacitance = Eigen::MatrixXd::Identity(m, m);
     Eigen::VectorXd kx(m);
     for (int j = 0; j < m; ++j) {
@@ -494,8 +588,10 @@ PanelSolver::FlowSolution PanelSolver::steadyMotion(const Eigen::Vector3d& V, co
   if (circulationScale && m > 0 &&
       std::any_of(circulationScale->begin(), circulationScale->end(), [](double k) { return k != 1.0; })) {
     for (int j = 0; j < m; ++j) f.wakeStrength[j] *= (*circulationScale)[I.wakes[j].sheet];
-    std::call_once(I.bodyOnlyFactorised, [&] { I.bodyOnlyLu.compute(I.bodyOnly); });
-    f.phi = I.bodyOnlyLu.solve(-(I.S * sigma) + (aligned ? W : I.wakeBase) * f.wakeStrength);
+    if (basis)
+      f.phi = I.bodyBasis * motion + I.bodyWakeResponse * f.wakeStrength;
+    else
+      f.phi = I.solveBodyOnly(-(I.S * sigma) + (aligned ? W : I.wakeBase) * f.wakeStrength).col(0);
   }
   f.velocity.resize(N);
   f.cp.resize(N);
@@ -537,21 +633,11 @@ Eigen::Matrix<double, 6, 1> PanelSolver::pressureLoads(const FlowSolution& flow,
 Eigen::Matrix<double, 6, 6> PanelSolver::addedMass(double rho, const Eigen::Vector3d& origin) const {
   const auto& I = *impl_;
   const int N = panelCount();
-  Eigen::MatrixXd Ngen(N, 6);  // generalised normals (n, r × n)
-  for (int i = 0; i < N; ++i) {
-    Ngen.block<1, 3>(i, 0) = I.normal[i].transpose();
-    Ngen.block<1, 3>(i, 3) = (I.centroid[i] - origin).cross(I.normal[i]).transpose();
-  }
+  const Eigen::MatrixXd Ngen = I.generalisedNormals(origin);  // generalised normals (n, r × n)
   // Six radiation potentials, without circulation (no Kutta condition: non-circulatory
   // added mass, symmetric by Green's theorem).
-  const Eigen::MatrixXd rhs = -(I.S * Ngen);
-  Eigen::MatrixXd phi;
-  if (I.bodyOnly.size() > 0) {
-    std::call_once(I.bodyOnlyFactorised, [&] { I.bodyOnlyLu.compute(I.bodyOnly); });
-    phi = I.bodyOnlyLu.solve(rhs);
-  } else {
-    phi = I.lu.solve(rhs);
-  }
+  I.ensureBasis(origin);
+  const Eigen::MatrixXd& phi = I.bodyBasis;
   Eigen::VectorXd a(N);
   for (int i = 0; i < N; ++i) a[i] = I.area[i];
   Eigen::Matrix<double, 6, 6> M = -rho * Ngen.transpose() * a.asDiagonal() * phi;  // m_ij = −ρ ∮ φ_j n_i dS
