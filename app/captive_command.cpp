@@ -90,8 +90,13 @@ int runCaptive(const Args& a) {
                              : pipeline::panelIdentity(pipeline::vehicleFingerprint(a.file), vf, opt);
   fo.campaignKey = identity.key();
   const cfd::MeshOptions stlMesh = cfd::MeshOptions::forPanelCount(vf.vehicle, a.stlPanels);
-  auto solver = foam ? cfd::makeOpenFoamCaptiveSolver(vf.vehicle, stlMesh, fo, vf.reference)
-                     : cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
+  std::unique_ptr<co::Database> db;
+  if (!a.db.empty()) db = std::make_unique<co::Database>(a.db);
+  const cfd::CaptiveStore store = pipeline::captiveStore(db.get(), identity);
+  // With a database the added masses are stored with the campaign and served from it.
+  auto solver = pipeline::storedSolver(foam ? cfd::makeOpenFoamCaptiveSolver(vf.vehicle, stlMesh, fo, vf.reference)
+                                            : cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference),
+                                       store);
   // Default: the embedded matrix (the seed's plus slow arms) for the panel solver, the seed's
   // Table 2 for OpenFOAM (each arm run is a RANS case); data/matrices/seed.toml is the seed's.
   const auto matrix = !a.matrix.empty() ? cfd::readCaptiveMatrix(a.matrix)
@@ -100,9 +105,6 @@ int runCaptive(const Args& a) {
   std::cout << fmt::format("{}: {} captive tests ({} solver), L = {} m, origin {} m aft of the nose\n", vf.vehicle.name,
                            matrix.size(), solver->name(), vf.reference.length, vf.reference.originAftOfNose);
   if (foam) cfd::writeFoamCampaignScripts(fo, matrix);
-  std::unique_ptr<co::Database> db;
-  if (!a.db.empty()) db = std::make_unique<co::Database>(a.db);
-  const cfd::CaptiveStore store = pipeline::captiveStore(db.get(), identity);
   const auto batch = cfd::runMatrix(*solver, matrix, a.out.empty() ? fs::path() : fs::path(a.out) / "captive.csv",
                                     store, consoleMessages());
   const auto& results = batch.runs;

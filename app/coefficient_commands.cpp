@@ -171,8 +171,11 @@ void addCoefficients(CLI::App& app, Commands& commands) {
          eo.length = vf.reference.length;
          const auto fitted = co::extractCoefficients(table, eo);
          const auto fitId = db.insertFit(campaign, fitted, "manta coefficients: seed extraction rules");
-         auto solver = cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);  // added masses
-         const int panels = table.runs.front().panels;
+         // Added masses (and the steady-roll runs) from the database when stored there.
+         auto solver = pipeline::storedSolver(
+             cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference),
+             pipeline::captiveStore(&db, pipeline::panelIdentity(pipeline::vehicleFingerprint(a->vehicle), vf, opt)));
+         const int panels = solver->size();
          const co::CoefficientSet set = pipeline::embeddedCoefficientSet(a->vehicle, vf, fitted, *solver, panels, opt);
          co::writeCoefficientSet(set, a->out);
          std::cout << fmt::format("wrote {}: {} runs of campaign {} fitted (fit {}), added masses from {} panels\n",

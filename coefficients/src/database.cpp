@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <cstdio>
+#include <sstream>
 #include <stdexcept>
 
 #include "manta/coefficients/coefficient_set.hpp"
@@ -29,6 +30,9 @@ CREATE TABLE IF NOT EXISTS failures (
   speed REAL NOT NULL, drift REAL NOT NULL, incidence REAL NOT NULL, arm_radius REAL NOT NULL,
   rudder REAL NOT NULL, stern_planes REAL NOT NULL, bow_planes REAL NOT NULL, message TEXT NOT NULL,
   created TEXT NOT NULL DEFAULT (datetime('now')));
+CREATE TABLE IF NOT EXISTS added_mass (
+  campaign INTEGER PRIMARY KEY REFERENCES campaigns(id), panels INTEGER NOT NULL, matrix TEXT NOT NULL,
+  checksum TEXT NOT NULL, created TEXT NOT NULL DEFAULT (datetime('now')));
 CREATE TABLE IF NOT EXISTS fits (
   id INTEGER PRIMARY KEY, campaign INTEGER NOT NULL REFERENCES campaigns(id), description TEXT NOT NULL,
   runs TEXT NOT NULL, created TEXT NOT NULL DEFAULT (datetime('now')));
@@ -346,6 +350,50 @@ std::vector<CaptiveRun> Database::runs(std::int64_t campaign) const {
   std::vector<CaptiveRun> out;
   while (sqlite3_step(q.s) == SQLITE_ROW) out.push_back(readRun(q.s, campaign, impl_->file));
   return out;
+}
+
+namespace {
+// The 36 entries, row by row, in shortest round-trip form (the text is equal exactly when the
+// values are), and the checksum of campaign, size and text.
+std::string addedMassText(const Eigen::Matrix<double, 6, 6>& M) {
+  std::string text;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) text += fmt::format("{}{}", text.empty() ? "" : " ", M(i, j));
+  return text;
+}
+std::string addedMassChecksum(std::int64_t campaign, int panels, const std::string& text) {
+  return fingerprint(fmt::format("{}|{}|{}", campaign, panels, text));
+}
+}  // namespace
+
+void Database::storeAddedMass(std::int64_t campaign, const StoredAddedMass& a) {
+  const std::string text = addedMassText(a.matrix);
+  Statement ins(impl_->db, "INSERT OR REPLACE INTO added_mass (campaign, panels, matrix, checksum) VALUES (?, ?, ?, ?)",
+                impl_->file);
+  sqlite3_bind_int64(ins.s, 1, campaign);
+  sqlite3_bind_int(ins.s, 2, a.panels);
+  sqlite3_bind_text(ins.s, 3, text.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(ins.s, 4, addedMassChecksum(campaign, a.panels, text).c_str(), -1, SQLITE_TRANSIENT);
+  impl_->step(ins);
+}
+
+std::optional<Database::StoredAddedMass> Database::addedMass(std::int64_t campaign) const {
+  Statement q(impl_->db, "SELECT panels, matrix, checksum FROM added_mass WHERE campaign = ?", impl_->file);
+  sqlite3_bind_int64(q.s, 1, campaign);
+  if (sqlite3_step(q.s) != SQLITE_ROW) return std::nullopt;
+  StoredAddedMass a;
+  a.panels = sqlite3_column_int(q.s, 0);
+  const auto* m = sqlite3_column_text(q.s, 1);
+  const auto* c = sqlite3_column_text(q.s, 2);
+  const std::string text = m ? reinterpret_cast<const char*>(m) : "";
+  const std::string where = fmt::format("added_mass (campaign {})", campaign);
+  if (!c || addedMassChecksum(campaign, a.panels, text) != reinterpret_cast<const char*>(c))
+    throw InputError(impl_->file, where, "fails its checksum: edited in place or damaged (delete the row)");
+  std::istringstream in(text);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      if (!(in >> a.matrix(i, j))) throw InputError(impl_->file, where, "not 36 numbers");
+  return a;
 }
 
 std::int64_t Database::insertFit(std::int64_t campaign, const std::vector<FittedCoefficient>& coefficients,

@@ -80,6 +80,51 @@ cfd::CaptiveStore captiveStore(coefficients::Database* db, const CampaignIdentit
   return store;
 }
 
+namespace {
+class StoredSolver final : public cfd::CaptiveSolver {
+ public:
+  StoredSolver(std::unique_ptr<cfd::CaptiveSolver> inner, cfd::CaptiveStore store)
+      : inner_(std::move(inner)), store_(std::move(store)) {}
+  std::string name() const override { return inner_->name(); }
+  coefficients::CaptiveRun run(const coefficients::CaptiveCondition& c) override {
+    if (auto stored = store_.database->findRun(store_.campaign, c)) {
+      stored->condition = c;
+      stored->solver = name();
+      return *stored;
+    }
+    auto r = inner_->run(c);
+    if (r.loads.allFinite() && r.prime.allFinite()) store_.database->insertRun(store_.campaign, r);
+    return r;
+  }
+  std::optional<Eigen::Matrix<double, 6, 6>> addedMass() override {
+    if (const auto a = stored()) return a->matrix;
+    const auto M = inner_->addedMass();
+    if (M) store_.database->storeAddedMass(store_.campaign, {inner_->size(), *M});
+    return M;
+  }
+  int size() override {
+    if (const auto a = stored()) return a->panels;
+    return inner_->size();
+  }
+  void setMessageHandler(MessageHandler handler) override { inner_->setMessageHandler(std::move(handler)); }
+
+ private:
+  std::optional<coefficients::Database::StoredAddedMass> stored() {
+    if (!cache_) cache_ = store_.database->addedMass(store_.campaign);
+    return cache_;
+  }
+  std::unique_ptr<cfd::CaptiveSolver> inner_;
+  cfd::CaptiveStore store_;
+  std::optional<coefficients::Database::StoredAddedMass> cache_;
+};
+}  // namespace
+
+std::unique_ptr<cfd::CaptiveSolver> storedSolver(std::unique_ptr<cfd::CaptiveSolver> solver,
+                                                 const cfd::CaptiveStore& store) {
+  if (!store.database) return solver;
+  return std::make_unique<StoredSolver>(std::move(solver), store);
+}
+
 std::int64_t panelCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
                            const cfd::VehicleFile& vf, const cfd::PanelCaptiveOptions& options) {
   return captiveStore(&db, panelIdentity(vehicleFingerprint(vehicleFile), vf, options)).campaign;

@@ -44,13 +44,14 @@ RunSummary run(const RunOptions& o) {
   // 1. Captive tests (panel method), through the database.
   cfd::PanelCaptiveOptions opt = o.captive;
   if (o.panels > 0) opt.mesh = cfd::MeshOptions::forPanelCount(vf.vehicle, o.panels);
-  auto solver = cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference);
   co::Database db(s.database);
   const cfd::CaptiveStore store = captiveStore(&db, panelIdentity(vehicleFingerprint(o.vehicleFile), vf, opt));
+  // Runs, added masses and the panel count served from the database when it has them.
+  auto solver = storedSolver(cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference), store);
   info(fmt::format("[1/4] {}: captive tests (seed matrix + slow arms), embedded panel solver, L = {} m, origin {} m\n",
                    vf.vehicle.name, vf.reference.length, vf.reference.originAftOfNose));
   s.batch = cfd::runMatrix(*solver, cfd::embeddedMatrix(vf.reference.length), s.captiveCsv, store, say);
-  const int panels = s.batch.runs.empty() ? 0 : s.batch.runs.front().panels;
+  const int panels = solver->size();
   info(fmt::format("      {} runs ({} from {}), {} panels\n", s.batch.runs.size(), s.batch.served, s.database.string(),
                    panels));
   // 2. Fits.

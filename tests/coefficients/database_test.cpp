@@ -203,3 +203,26 @@ TEST(Database, AVersionOneDatabaseIsUpgraded) {
   ASSERT_EQ(db.runs(c).size(), 1u);
   EXPECT_DOUBLE_EQ(db.runs(c)[0].prime[1], 0.002);
 }
+
+// Added masses are stored per campaign exactly (shortest round-trip text) and checked against
+// their checksum when read.
+TEST(Database, AddedMassesRoundTripAndAnEditIsRefused) {
+  const std::string f = freshFile("added_mass.db");
+  Database db(f);
+  const auto c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
+  EXPECT_FALSE(db.addedMass(c).has_value());
+  Database::StoredAddedMass a;
+  a.panels = 4382;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) a.matrix(i, j) = 1.0 / (1 + i + 7 * j) - (i == j ? 0.0 : 1e-17);
+  db.storeAddedMass(c, a);
+  const auto b = db.addedMass(c);
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->panels, 4382);
+  EXPECT_EQ(b->matrix, a.matrix);
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(f.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "UPDATE added_mass SET panels = 4000", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(raw);
+  EXPECT_THROW(db.addedMass(c), InputError);
+}

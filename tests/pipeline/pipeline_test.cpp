@@ -212,3 +212,43 @@ TEST(Pipeline, OutputPairsAreConsistentAndStaleTemporariesCleaned) {
   EXPECT_EQ(json["time_series"]["file"], "turning_circle.csv");
   EXPECT_EQ(json["time_series"]["fnv1a64"], manta::coefficients::fingerprint(readTextFile(out / "turning_circle.csv")));
 }
+
+namespace {
+// A solver that must not be used: a stored campaign needs no influence matrix.
+class UnusableSolver final : public cfd::CaptiveSolver {
+ public:
+  std::string name() const override { return "panel"; }
+  coefficients::CaptiveRun run(const coefficients::CaptiveCondition&) override {
+    throw std::logic_error("the solver was asked for a stored run");
+  }
+  std::optional<Eigen::Matrix<double, 6, 6>> addedMass() override {
+    throw std::logic_error("the solver was asked for stored added masses");
+  }
+  int size() override { throw std::logic_error("the solver was asked for its stored size"); }
+};
+}  // namespace
+
+// The added masses and the panel count are stored with the campaign on first use (with a checksum),
+// and with the runs they serve a later pipeline without building a matrix: here a second solver
+// that throws on any use gives the same added masses, size and runs.
+TEST(Campaign, AddedMassesAndRunsAreServedFromTheDatabase) {
+  const std::string file = testing::TempDir() + "/stored_added_mass.db";
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(file + ext);
+  coefficients::Database db(file);
+  const auto vf = cfd::readVehicleFile(test::sourcePath("data/geometry/suboff_aff8.toml"));
+  cfd::PanelCaptiveOptions opt;
+  opt.mesh = cfd::MeshOptions::forPanelCount(vf.vehicle, 800);
+  const auto store = captiveStore(&db, panelIdentity("hash", vf, opt));
+  auto first = storedSolver(cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference), store);
+  const auto M = first->addedMass();
+  ASSERT_TRUE(M.has_value());
+  const int panels = first->size();
+  coefficients::CaptiveCondition roll{coefficients::CaptiveTest::Roll, 3.0};
+  roll.armRadius = vf.reference.length / 0.05;
+  const auto run = first->run(roll);
+  auto second = storedSolver(std::make_unique<UnusableSolver>(), store);
+  EXPECT_EQ(second->size(), panels);
+  EXPECT_EQ(*second->addedMass(), *M);  // exactly: stored in shortest round-trip form
+  EXPECT_EQ(second->run(roll).prime, run.prime);
+  EXPECT_GT((*M)(1, 1), 0);
+}

@@ -64,7 +64,7 @@ class CaptiveSolver {
   /// The solver's size for the undeflected vehicle (panels; 0 where it is known only per run).
   virtual int size() { return 0; }
   /// Where the solver's progress and warnings go (meshing, running, unconverged forces).
-  void setMessageHandler(MessageHandler handler) { messages_ = std::move(handler); }
+  virtual void setMessageHandler(MessageHandler handler) { messages_ = std::move(handler); }
 
  protected:
   MessageHandler messages_;

@@ -51,6 +51,17 @@ class Database {
   /// All runs of a campaign, in the order they were stored.
   std::vector<CaptiveRun> runs(std::int64_t campaign) const;
 
+  /// The added-mass matrix of a campaign's (undeflected) vehicle, about the moment origin, SI, and
+  /// the solver size it came from: stored once, so that a pipeline whose runs are all stored needs
+  /// no influence matrix.
+  struct StoredAddedMass {
+    int panels = 0;
+    Eigen::Matrix<double, 6, 6> matrix = Eigen::Matrix<double, 6, 6>::Zero();
+  };
+  void storeAddedMass(std::int64_t campaign, const StoredAddedMass& addedMass);
+  /// The stored added masses of a campaign, if any (checked against their checksum).
+  std::optional<StoredAddedMass> addedMass(std::int64_t campaign) const;
+
   /// Stores a fitted set with its provenance: the model forms and the ids of the runs used.
   std::int64_t insertFit(std::int64_t campaign, const std::vector<FittedCoefficient>& coefficients,
                          const std::string& description);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "manta/cfd/captive.hpp"
@@ -39,6 +40,13 @@ CampaignIdentity foamIdentity(const std::string& geometryHash, const cfd::Vehicl
                               const cfd::OpenFoamOptions& options, int stlPanels);
 /// The store of a batch: the campaign in `db` (created if new; no database: campaign 0) and its key.
 cfd::CaptiveStore captiveStore(coefficients::Database* db, const CampaignIdentity& identity);
+
+/// A solver in front of `solver` that serves from the store's database what it holds: runs
+/// (found by condition, otherwise computed and stored), the added masses and the solver size
+/// (stored on first use). A pipeline whose runs are all stored then never builds the influence
+/// matrix. Without a database it is `solver` itself.
+std::unique_ptr<cfd::CaptiveSolver> storedSolver(std::unique_ptr<cfd::CaptiveSolver> solver,
+                                                 const cfd::CaptiveStore& store);
 
 /// The campaign of a panel-solver (or OpenFOAM) batch of a vehicle file in the database.
 std::int64_t panelCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
