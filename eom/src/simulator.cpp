@@ -63,6 +63,7 @@ struct Cvode {
 // set by the dynamics, and the position inherits the accuracy of the same BDF/Adams
 // formula. Controllers and event functions see x0 = y0 = NaN and must not use them.
 constexpr int kOde = idx::count - 2;
+constexpr double kPositionToleranceFactor = 10;
 constexpr int kOdeToState[kOde] = {idx::u,   idx::v,     idx::w,   idx::p,  idx::q,  idx::r, idx::z0,
                                    idx::phi, idx::theta, idx::psi, idx::dr, idx::ds, idx::db};
 
@@ -95,12 +96,16 @@ int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   return 0;
 }
 
-int quadratureRhs(sunrealtype t, N_Vector y, N_Vector qdot, void* user) {
+// The horizontal position needs only the kinematics (spec §1.4), not the hydrodynamic model:
+// CVODE calls this once per step and stage, as often as the dynamics.
+int quadratureRhs(sunrealtype /*t*/, N_Vector y, N_Vector qdot, void* user) {
   auto* d = static_cast<UserData*>(user);
-  fullDerivative(t, y, d);
+  toState(N_VGetArrayPointer(y), nullptr, d->x);
+  double posDot[3], eulerDot[3];
+  kinematics(d->x.data(), d->x.data() + idx::phi, posDot, eulerDot);
   double* out = N_VGetArrayPointer(qdot);
-  out[0] = d->xdot[idx::x0];
-  out[1] = d->xdot[idx::y0];
+  out[0] = posDot[0];
+  out[1] = posDot[1];
   return 0;
 }
 
@@ -162,7 +167,12 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
   // wandered by hundreds of metres after a few minutes (found by the report's track figure)
   // while the dynamics stayed exact.
   check(CVodeSetQuadErrCon(cv.mem, SUNTRUE), "CVodeSetQuadErrCon");
-  check(CVodeQuadSStolerances(cv.mem, options.relativeTolerance, options.absoluteTolerance * L),
+  // Ten times the dynamics' tolerances: with the default rtol 1e-7 the SUBOFF 600 s turn takes
+  // 1,957 steps instead of 2,749 (the positions' error test had set them), its metrics move by
+  // less than 1e-7 relative and its track by millimetres over 2 km (a controller sampled every
+  // 0.5 s, which restarts the integrator at each sample: 5 mm in 300 s; 100 times gave 4 cm).
+  check(CVodeQuadSStolerances(cv.mem, kPositionToleranceFactor * options.relativeTolerance,
+                              kPositionToleranceFactor * options.absoluteTolerance * L),
         "CVodeQuadSStolerances");
   check(CVodeSetMaxNumSteps(cv.mem, options.maxSteps), "CVodeSetMaxNumSteps");
   if (options.maxStep > 0) check(CVodeSetMaxStep(cv.mem, options.maxStep), "CVodeSetMaxStep");
@@ -248,6 +258,14 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
         result.status.reason = SimulationStatus::Reason::StoppedByController;
         result.status.message = "stopped by the maneuver at t = " + std::to_string(t) + " s";
         break;
+      }
+      // A metric's event (a heading reached) changes nothing: integrate on.
+      if (action == Controller::Action::Unchanged) {
+        if (tout - t <= 1e-12 * std::max(1.0, std::abs(t))) {
+          record(t);
+          ++k;
+        }
+        continue;
       }
       // The commands may jump at an event: restart the integrator's history there.
       accumulateStats();

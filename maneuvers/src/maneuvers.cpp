@@ -71,6 +71,11 @@ class TurnController final : public ManeuverController {
     g[1] = d * d - std::pow(M_PI, 2);      // 180°
     g[2] = t - opt_.approachTime;          // execute
   }
+  // The rudder steps at the execute; the heading events only mark the advance, transfer and
+  // tactical diameter.
+  Action onEvent(double, const double*, const int* fired) override {
+    return fired[2] ? Action::Continue : Action::Unchanged;
+  }
 
  private:
   double rudder_, psi0_;

@@ -41,7 +41,11 @@ class Controller {
   virtual int eventCount() const { return 0; }
   /// g[i](t, x); an event fires where g[i] changes sign.
   virtual void eventFunctions(double /*t*/, const double* /*x*/, double* /*g*/) const {}
-  enum class Action { Continue, Stop };
+  /// Continue: the commands may jump here (the integrator restarts its history at the event);
+  /// Unchanged: the commands are the same smooth function on both sides (an event that only
+  /// marks a time, e.g. a heading reached), so the integration goes on without a restart;
+  /// Stop: end the simulation.
+  enum class Action { Continue, Stop, Unchanged };
   /// Called at an event; `fired[i]` is nonzero (its sign the crossing direction) for the
   /// functions that crossed. May change the controller's mode.
   virtual Action onEvent(double /*t*/, const double* /*x*/, const int* /*fired*/) { return Action::Continue; }
