@@ -43,6 +43,7 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
       std::vector<double> rudders = {10, 20, 30};
       double speed = 0;
       int panels = 4000;
+      bool svg = false;
     };
     auto a = std::make_shared<Args>();
     auto* rep = app.add_subcommand(
@@ -50,7 +51,8 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
     rep->add_option("INPUT", a->in, "vehicle TOML (runs the pipeline first) or coefficient-set JSON")
         ->required()
         ->check(CLI::ExistingFile);
-    rep->add_option("--out", a->out, "report folder: report.html, figures/*.png|svg, data/")->required();
+    rep->add_option("--out", a->out, "report folder: report.html, figures/*.png, data/")->required();
+    rep->add_flag("--svg", a->svg, "also write every figure as SVG (figures/*.svg)");
     rep->add_option("--db", a->db, "coefficient database of the pipeline runs (vehicle TOML; default DIR/manta.db)");
     addWithout(rep, a->without);
     rep->add_option("--reference", a->reference,
@@ -73,6 +75,7 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
                           o.referenceSet = a->reference;
                           for (const auto& c : a->compare) o.compare.emplace_back(c);
                           o.ruddersDeg = a->rudders;
+                          o.svg = a->svg;
                           o.speed = a->speed;
                           o.panels = a->panels;
                           cfd::switchOffCorrections(o.captive, a->without);

@@ -4,7 +4,7 @@
 Reads DIR/report.json, written by `manta report`, and the JSON/CSV outputs it names (coefficient
 set, stability indices, turning circles, zig-zag, captive-test table, fits). Writes:
 
-  DIR/figures/<name>.png, DIR/figures/<name>.svg   every figure
+  DIR/figures/<name>.png (and <name>.svg with report.json's "svg": true)   every figure
   DIR/figures/manifest.json                          per figure: files, number of plotted points
   DIR/report.html                                    the report, figures embedded (base64 PNG)
 
@@ -59,12 +59,30 @@ def column(rows, key):
 
 
 class Figures:
-    """Saves each figure as PNG and SVG and remembers how much data it shows."""
+    """Saves each figure as PNG (and SVG when asked) and remembers how much data it shows.
 
-    def __init__(self, folder):
+    Drawing a figure into its files is most of the renderer's time, so each figure is drawn in a
+    forked child process (at most `jobs` at once) while the next one is built; img() leaves a
+    placeholder that html() fills in once every child has finished."""
+
+    def __init__(self, folder, svg=False, jobs=None):
         self.folder = folder
+        self.svg = svg
+        self.jobs = jobs or max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                                else (os.cpu_count() or 1))
         os.makedirs(folder, exist_ok=True)
         self.manifest = {}
+        self.running = {}  # pid -> figure name
+
+    def _draw(self, fig, files):
+        for f in files:
+            fig.savefig(f)
+
+    def _wait_one(self):
+        pid, status = os.waitpid(-1, 0)
+        name = self.running.pop(pid, None)
+        if name is not None and not (os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0):
+            fail(f"figure {name} could not be drawn")
 
     def save(self, fig, name, caption):
         points = 0
@@ -76,21 +94,48 @@ class Figures:
                 points += len(offsets) if offsets is not None else 0
         if points == 0:
             fail(f"figure {name} has no data")
-        png = os.path.join(self.folder, name + ".png")
-        svg = os.path.join(self.folder, name + ".svg")
-        fig.savefig(png)
-        fig.savefig(svg)
+        entry = {"png": name + ".png", "points": points, "caption": caption}
+        if self.svg:
+            entry["svg"] = name + ".svg"
+        files = [os.path.join(self.folder, entry[k]) for k in ("png", "svg") if k in entry]
+        if self.jobs > 1 and hasattr(os, "fork"):
+            while len(self.running) >= self.jobs:
+                self._wait_one()
+            pid = os.fork()
+            if pid == 0:  # the child draws and leaves without running the parent's clean-up
+                code = 0
+                try:
+                    self._draw(fig, files)
+                except Exception:  # noqa: BLE001 -- reported by the parent through the exit status
+                    import traceback
+                    traceback.print_exc()
+                    code = 1
+                os._exit(code)
+            self.running[pid] = name
+        else:
+            self._draw(fig, files)
         plt.close(fig)
-        self.manifest[name] = {"png": os.path.basename(png), "svg": os.path.basename(svg), "points": points,
-                               "caption": caption}
+        self.manifest[name] = entry
         return name
 
+    def finish(self):
+        """Waits for every figure being drawn."""
+        while self.running:
+            self._wait_one()
+
     def img(self, name):
-        with open(os.path.join(self.folder, self.manifest[name]["png"]), "rb") as f:
-            data = base64.b64encode(f.read()).decode()
-        cap = html.escape(self.manifest[name]["caption"])
-        return (f'<figure><img alt="{cap}" src="data:image/png;base64,{data}">'
-                f"<figcaption>{cap}</figcaption></figure>")
+        return f"@@manta-figure:{name}@@"
+
+    def html(self, text):
+        """The page with every figure placeholder replaced by the embedded PNG."""
+        self.finish()
+        for name, entry in self.manifest.items():
+            with open(os.path.join(self.folder, entry["png"]), "rb") as f:
+                data = base64.b64encode(f.read()).decode()
+            cap = html.escape(entry["caption"])
+            text = text.replace(self.img(name), f'<figure><img alt="{cap}" src="data:image/png;base64,{data}">'
+                                                f"<figcaption>{cap}</figcaption></figure>")
+        return text
 
 
 # ---- vehicle ---------------------------------------------------------------------------------
@@ -475,7 +520,7 @@ def main():
     cset = read_json(path(rep["set"]))
     ref = read_json(path(rep["reference_set"])) if rep.get("reference_set") else None
     stab = read_json(path(rep["stability"]))
-    figs = Figures(os.path.join(folder, "figures"))
+    figs = Figures(os.path.join(folder, "figures"), svg=bool(rep.get("svg", False)))
     L = cset["reference"]["length"]
 
     def load_turn(t):
@@ -550,8 +595,9 @@ def main():
         for name in fit_figures(figs, captive, fits, L):
             out.append(figs.img(name))
     out.append("</body></html>")
+    page = figs.html("\n".join(out))
     with open(os.path.join(folder, "report.html.tmp"), "w") as f:
-        f.write("\n".join(out))
+        f.write(page)
     os.replace(os.path.join(folder, "report.html.tmp"), os.path.join(folder, "report.html"))
     with open(os.path.join(folder, "figures", "manifest.json"), "w") as f:
         json.dump(figs.manifest, f, indent=2)

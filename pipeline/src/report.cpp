@@ -44,6 +44,7 @@ ReportSummary makeReport(const ReportOptions& o) {
   fs::path setFile = o.input, captive, fits, reference = o.referenceSet;
   nlohmann::json manifest;
   manifest["input"] = o.input.string();
+  manifest["svg"] = o.svg;
   const bool vehicleInput = o.input.extension() == ".toml";
   if (vehicleInput) {
     const auto vf = cfd::readVehicleFile(o.input);

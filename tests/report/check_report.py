@@ -6,6 +6,7 @@ embedded in report.html; the expected figures are there; optionally a headless-C
 screenshot of the HTML is taken and must not be blank.
 
 usage: check_report.py DIR EXPECTED_FIGURE[,...] [--screenshot FILE]
+(every figure's SVG is checked too when the report was made with --svg)
 """
 import json
 import os
@@ -41,6 +42,7 @@ def main():
     if len(sys.argv) < 3:
         fail(__doc__)
     folder, expected = sys.argv[1], [e for e in sys.argv[2].split(",") if e]
+    want_svg = json.load(open(os.path.join(folder, "report.json"))).get("svg", False)
     schema = json.load(open(os.path.join(ROOT, "report", "report.schema.json")))
     jsonschema.Draft202012Validator.check_schema(schema)
     try:
@@ -61,11 +63,14 @@ def main():
             fail(f"figure {name} missing (have {sorted(manifest)})")
     for name, entry in manifest.items():
         png = os.path.join(folder, "figures", entry["png"])
-        svg = os.path.join(folder, "figures", entry["svg"])
         shape = not_blank(png)
-        root = ET.parse(svg).getroot()
-        if not root.tag.endswith("svg"):
-            fail(f"{svg}: not an SVG document")
+        if "svg" in entry:
+            svg = os.path.join(folder, "figures", entry["svg"])
+            root = ET.parse(svg).getroot()
+            if not root.tag.endswith("svg"):
+                fail(f"{svg}: not an SVG document")
+        elif want_svg:
+            fail(f"{name}: no SVG although the report was asked for one")
         if entry["points"] <= 0:
             fail(f"{name}: no data plotted")
         print(f"  {name}: {shape[1]}x{shape[0]} px, {entry['points']} points")

@@ -28,6 +28,7 @@ struct ReportOptions {
   /// report/render.py, and $MANTA_PYTHON or /usr/bin/python3 (Debian's, with matplotlib).
   std::filesystem::path renderer, python;
   bool render = true;  ///< false: write the data and report.json only
+  bool svg = false;    ///< also write every figure as SVG (figures/<name>.svg) beside its PNG
   MessageHandler messages;
   void validate() const;
 };
