@@ -1,5 +1,5 @@
-// Speed of the simulator (issue: a 600 s SUBOFF turning circle at 20° rudder in at most
-// 5 ms of CPU on one core). Run: build/bench/manta_bench
+// Speed of the simulator (issue 16: a 600 s SUBOFF turning circle at 20° rudder in at most
+// 5 ms of CPU on one core, the NPS AUV II 400 s turn in at most 2 ms). Run: build/bench/manta_bench
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -33,6 +33,23 @@ void turningCircle(benchmark::State& state, manta::eom::IntegrationMethod method
   state.counters["rhs_evals"] = double(rhs);
 }
 
+// NPS AUV II, 400 s turn at 20° rudder from its design speed (issue 16: at most 2 ms).
+void npsTurningCircle(benchmark::State& state) {
+  static const auto set =
+      manta::coefficients::readCoefficientSet(std::string(MANTA_SOURCE_DIR) + "/data/vehicles/nps_auv2.json");
+  const manta::eom::VehicleModel model(set);
+  manta::maneuvers::ManeuverOptions o;
+  o.speed = 1.885;
+  o.duration = 400;
+  long steps = 0;
+  for (auto _ : state) {
+    auto r = manta::maneuvers::turningCircle(model, 20 * manta::kRadPerDeg, o);
+    benchmark::DoNotOptimize(r.metrics.tacticalDiameter);
+    steps = r.simulation.stats.steps;
+  }
+  state.counters["steps"] = double(steps);
+}
+
 void rightHandSide(benchmark::State& state) {
   const manta::eom::VehicleModel model(suboff());
   manta::eom::Workspace ws;
@@ -54,5 +71,6 @@ BENCHMARK_CAPTURE(turningCircle, bdf_sample_0_5s, manta::eom::IntegrationMethod:
 BENCHMARK_CAPTURE(turningCircle, bdf_sample_5s, manta::eom::IntegrationMethod::BDF, 5.0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(turningCircle, adams_sample_0_5s, manta::eom::IntegrationMethod::Adams, 0.5)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(npsTurningCircle)->Unit(benchmark::kMillisecond);
 BENCHMARK(rightHandSide);
 BENCHMARK_MAIN();

@@ -140,6 +140,9 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
   cv.y = N_VNew_Serial(kOde, cv.ctx);
   cv.abstol = N_VNew_Serial(kOde, cv.ctx);
   cv.quad = N_VNew_Serial(2, cv.ctx);
+  // Fused vector operations: one call for CVODE's linear combinations of the history instead of
+  // one per term (these 13-element vectors cost more in calls than in arithmetic).
+  for (N_Vector v : {cv.y, cv.abstol, cv.quad}) check(N_VEnableFusedOps_Serial(v, SUNTRUE), "N_VEnableFusedOps");
   for (int i = 0; i < kOde; ++i) N_VGetArrayPointer(cv.y)[i] = x0[kOdeToState[i]];
   N_VGetArrayPointer(cv.quad)[0] = x0[idx::x0];
   N_VGetArrayPointer(cv.quad)[1] = x0[idx::y0];
