@@ -61,15 +61,16 @@ def column(rows, key):
 class Figures:
     """Saves each figure as PNG (and SVG when asked) and remembers how much data it shows.
 
-    Drawing a figure into its files is most of the renderer's time, so each figure is drawn in a
-    forked child process (at most `jobs` at once) while the next one is built; img() leaves a
-    placeholder that html() fills in once every child has finished."""
+    With jobs > 1 each figure is drawn into its files in a forked child process (at most `jobs`
+    at once) while the next one is built; img() leaves a placeholder that html() fills in once
+    every child has finished. On the 2-core development machine drawing in the parent is faster
+    (SUBOFF set: 1.9 s against 2.4 s with two children: a fork copies the interpreter's pages as
+    it touches them), so the default is 1 (MANTA_REPORT_JOBS sets it)."""
 
-    def __init__(self, folder, svg=False, jobs=None):
+    def __init__(self, folder, svg=False, jobs=1):
         self.folder = folder
         self.svg = svg
-        self.jobs = jobs or max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-                                else (os.cpu_count() or 1))
+        self.jobs = max(1, jobs)
         os.makedirs(folder, exist_ok=True)
         self.manifest = {}
         self.running = {}  # pid -> figure name
@@ -520,7 +521,8 @@ def main():
     cset = read_json(path(rep["set"]))
     ref = read_json(path(rep["reference_set"])) if rep.get("reference_set") else None
     stab = read_json(path(rep["stability"]))
-    figs = Figures(os.path.join(folder, "figures"), svg=bool(rep.get("svg", False)))
+    figs = Figures(os.path.join(folder, "figures"), svg=bool(rep.get("svg", False)),
+                   jobs=int(os.environ.get("MANTA_REPORT_JOBS", "1")))
     L = cset["reference"]["length"]
 
     def load_turn(t):

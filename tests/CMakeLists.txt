@@ -102,7 +102,7 @@ endif()
 set(CHECK_REPORT ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py)
 add_test(NAME report_suboff_aff8 COMMAND sh -c "rm -rf report_aff8 && $<TARGET_FILE:manta> report ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --out report_aff8 --panels 1500 > report_aff8.log && ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py report_aff8 vehicle,stability_margins,eigenvalues,turn_track,turn_histories,compare_track,zigzag,fit_drift,fit_incidence,fit_arm_yaw,fit_arm_pitch,fit_rudder,fit_stern_planes --screenshot report_aff8.png"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-add_test(NAME report_nps COMMAND sh -c "rm -rf report_nps && $<TARGET_FILE:manta> report ${PROJECT_SOURCE_DIR}/data/vehicles/nps_auv2.json --out report_nps --svg > report_nps.log && ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py report_nps vehicle,stability_margins,eigenvalues,turn_track,turn_histories,zigzag --screenshot report_nps.png"
+add_test(NAME report_nps COMMAND sh -c "rm -rf report_nps && MANTA_REPORT_JOBS=2 $<TARGET_FILE:manta> report ${PROJECT_SOURCE_DIR}/data/vehicles/nps_auv2.json --out report_nps --svg > report_nps.log && ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py report_nps vehicle,stability_margins,eigenvalues,turn_track,turn_histories,zigzag --screenshot report_nps.png"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(report_suboff_aff8 report_nps PROPERTIES TIMEOUT 600)
 
