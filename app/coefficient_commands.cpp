@@ -161,7 +161,9 @@ void addCoefficients(CLI::App& app, Commands& commands) {
          opt.deflection = *enumFromName(cfd::kDeflectionModelNames, a->deflection);
          opt.wake = *enumFromName(cfd::kWakeModelNames, a->wake);
          co::Database db(a->db);
-         const auto campaign = pipeline::panelCampaign(db, a->vehicle, vf, opt);
+         const auto store =
+             pipeline::captiveStore(&db, pipeline::panelIdentity(pipeline::vehicleFingerprint(a->vehicle), vf, opt));
+         const auto campaign = store.campaign;
          const co::CaptiveTable table{a->db, db.runs(campaign), {}};
          if (table.runs.empty())
            throw manta::InputError(a->db, "runs",
@@ -172,9 +174,7 @@ void addCoefficients(CLI::App& app, Commands& commands) {
          const auto fitted = co::extractCoefficients(table, eo);
          const auto fitId = db.insertFit(campaign, fitted, "manta coefficients: seed extraction rules");
          // Added masses (and the steady-roll runs) from the database when stored there.
-         auto solver = pipeline::storedSolver(
-             cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference),
-             pipeline::captiveStore(&db, pipeline::panelIdentity(pipeline::vehicleFingerprint(a->vehicle), vf, opt)));
+         auto solver = pipeline::storedSolver(cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference), store);
          const int panels = solver->size();
          const co::CoefficientSet set = pipeline::embeddedCoefficientSet(a->vehicle, vf, fitted, *solver, panels, opt);
          co::writeCoefficientSet(set, a->out);

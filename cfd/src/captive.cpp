@@ -337,7 +337,7 @@ void checkCaptiveCsv(const std::filesystem::path& csv, const std::string& key, c
     return;
   }
   if (text.size() == header.size()) return;
-  const auto table = coefficients::readCaptiveCsv(csv);
+  const auto table = coefficients::parseCaptiveCsv(text, csv.string());
   if (table.campaign != key)
     throw manta::InputError(
         csv.string(), "campaign",

@@ -55,13 +55,13 @@ struct Statement {
 }  // namespace
 
 namespace {
-constexpr const char* kRunColumns =
-    "test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes, X, Y, Z, K, M, N, "
-    "Xp, Yp, Zp, Kp, Mp, Np, panels, wall_time, notes";
+#define MANTA_RUN_COLUMNS                                                                           \
+  "test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes, X, Y, Z, K, M, N, " \
+  "Xp, Yp, Zp, Kp, Mp, Np, panels, wall_time, notes"
+constexpr const char* kRunColumns = MANTA_RUN_COLUMNS;
 // What a read adds to kRunColumns: the row id and its stored checksum (columns 23 and 24).
-constexpr const char* kCheckedRunColumns =
-    "test, speed, drift, incidence, arm_radius, rudder, stern_planes, bow_planes, X, Y, Z, K, M, N, "
-    "Xp, Yp, Zp, Kp, Mp, Np, panels, wall_time, notes, id, checksum";
+constexpr const char* kCheckedRunColumns = MANTA_RUN_COLUMNS ", id, checksum";
+#undef MANTA_RUN_COLUMNS
 
 CaptiveRun readRunColumns(sqlite3_stmt* s, const std::string& file) {
   CaptiveRun r;

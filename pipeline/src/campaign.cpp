@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <iterator>
 #include <string_view>
+
+#include "manta/common/files.hpp"
 
 namespace manta::pipeline {
 
@@ -48,9 +48,7 @@ std::string campaignSettings(const cfd::OpenFoamOptions& options, int stlPanels,
 }
 
 std::string vehicleFingerprint(const std::filesystem::path& vehicleFile) {
-  std::ifstream in(vehicleFile);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return coefficients::fingerprint(text);
+  return coefficients::fingerprint(manta::readTextFile(vehicleFile));
 }
 
 std::string CampaignIdentity::key() const {
@@ -123,16 +121,6 @@ std::unique_ptr<cfd::CaptiveSolver> storedSolver(std::unique_ptr<cfd::CaptiveSol
                                                  const cfd::CaptiveStore& store) {
   if (!store.database) return solver;
   return std::make_unique<StoredSolver>(std::move(solver), store);
-}
-
-std::int64_t panelCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
-                           const cfd::VehicleFile& vf, const cfd::PanelCaptiveOptions& options) {
-  return captiveStore(&db, panelIdentity(vehicleFingerprint(vehicleFile), vf, options)).campaign;
-}
-
-std::int64_t foamCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
-                          const cfd::VehicleFile& vf, const cfd::OpenFoamOptions& options, int stlPanels) {
-  return captiveStore(&db, foamIdentity(vehicleFingerprint(vehicleFile), vf, options, stlPanels)).campaign;
 }
 
 void requireUndeflected(const std::filesystem::path& file, const cfd::VehicleFile& vf) {

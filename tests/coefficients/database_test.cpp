@@ -18,6 +18,13 @@ std::string freshFile(const std::string& name) {
   for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(f + ext);
   return f;
 }
+// Runs SQL on the file directly, as a user with the sqlite3 shell would (the Database closed).
+void editWithSqlite(const std::string& file, const char* sql) {
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &raw), SQLITE_OK);
+  EXPECT_EQ(sqlite3_exec(raw, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(raw);
+  sqlite3_close(raw);
+}
 CaptiveRun run(CaptiveTest test, double drift, double Yp) {
   CaptiveRun r;
   r.condition.test = test;
@@ -86,11 +93,7 @@ TEST(Database, FitsKeepTheirCoefficientsAndProvenance) {
 TEST(Database, ForeignFilesAreRefused) {
   const std::string f = freshFile("old.db");
   { Database db(f); }
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(f.c_str(), &raw), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(raw, "UPDATE meta SET value = '0' WHERE key = 'schema_version'", nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(raw);
+  editWithSqlite(f, "UPDATE meta SET value = '0' WHERE key = 'schema_version'");
   auto refuses = [](const std::string& file, const std::string& pattern) {
     try {
       Database db(file);
@@ -101,9 +104,7 @@ TEST(Database, ForeignFilesAreRefused) {
   };
   refuses(f, "old.db: schema_version: database schema version 0; this manta reads version 2");
   const std::string other = freshFile("other.db");
-  ASSERT_EQ(sqlite3_open(other.c_str(), &raw), SQLITE_OK);
-  sqlite3_exec(raw, "CREATE TABLE t (x)", nullptr, nullptr, nullptr);
-  sqlite3_close(raw);
+  editWithSqlite(other, "CREATE TABLE t (x)");
   refuses(other, "other.db: schema_version: an SQLite file, but not a manta database");
   const std::string text = freshFile("text.db");
   { std::ofstream(text) << "not a database at all, just some text that is long enough to have a header\n"; }
@@ -156,10 +157,7 @@ TEST(Database, ARunEditedInPlaceIsRefusedByItsChecksum) {
     db.insertRun(c, run(CaptiveTest::Drift, 0.10, 0.004));
     EXPECT_TRUE(db.summary().badRuns.empty());
   }
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(f.c_str(), &raw), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(raw, "UPDATE runs SET Yp = 0.0041 WHERE drift = 0.10", nullptr, nullptr, nullptr), SQLITE_OK);
-  sqlite3_close(raw);
+  editWithSqlite(f, "UPDATE runs SET Yp = 0.0041 WHERE drift = 0.10");
   Database db(f);
   const auto s = db.summary();
   EXPECT_EQ(s.integrity, "ok");
@@ -189,15 +187,7 @@ TEST(Database, AVersionOneDatabaseIsUpgraded) {
     c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
     db.insertRun(c, run(CaptiveTest::Drift, 0.05, 0.002));
   }
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(f.c_str(), &raw), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(raw,
-                         "ALTER TABLE runs DROP COLUMN checksum; UPDATE meta SET value = '1' WHERE key = "
-                         "'schema_version'",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK)
-      << sqlite3_errmsg(raw);
-  sqlite3_close(raw);
+  editWithSqlite(f, "ALTER TABLE runs DROP COLUMN checksum; UPDATE meta SET value = '1' WHERE key = 'schema_version'");
   Database db(f);
   EXPECT_TRUE(db.summary().badRuns.empty());
   ASSERT_EQ(db.runs(c).size(), 1u);
@@ -220,9 +210,6 @@ TEST(Database, AddedMassesRoundTripAndAnEditIsRefused) {
   ASSERT_TRUE(b.has_value());
   EXPECT_EQ(b->panels, 4382);
   EXPECT_EQ(b->matrix, a.matrix);
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(f.c_str(), &raw), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(raw, "UPDATE added_mass SET panels = 4000", nullptr, nullptr, nullptr), SQLITE_OK);
-  sqlite3_close(raw);
+  editWithSqlite(f, "UPDATE added_mass SET panels = 4000");
   EXPECT_THROW(db.addedMass(c), InputError);
 }

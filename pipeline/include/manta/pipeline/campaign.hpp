@@ -48,12 +48,6 @@ cfd::CaptiveStore captiveStore(coefficients::Database* db, const CampaignIdentit
 std::unique_ptr<cfd::CaptiveSolver> storedSolver(std::unique_ptr<cfd::CaptiveSolver> solver,
                                                  const cfd::CaptiveStore& store);
 
-/// The campaign of a panel-solver (or OpenFOAM) batch of a vehicle file in the database.
-std::int64_t panelCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
-                           const cfd::VehicleFile& vehicle, const cfd::PanelCaptiveOptions& options);
-std::int64_t foamCampaign(coefficients::Database& db, const std::filesystem::path& vehicleFile,
-                          const cfd::VehicleFile& vehicle, const cfd::OpenFoamOptions& options, int stlPanels);
-
 /// Captive runs set every control deflection themselves (the test matrix's rudder_deg,
 /// stern_planes_deg, bow_planes_deg, which may be combined with drift or incidence); a deflection
 /// written in the vehicle file's [controls] would be silently replaced, so it is refused
