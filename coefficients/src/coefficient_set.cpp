@@ -107,7 +107,7 @@ CoefficientSet parseCoefficientSet(const std::string& text, const std::string& f
       Coefficient coef;
       if (it->is_object()) {
         Reader e(*it, file, c.join(key));
-        e.allowOnly({"value", "stderr", "source", "u_num", "u_num_method"});
+        e.allowOnly({"value", "stderr", "source", "u_num", "u_num_method", "covariance"});
         coef.value = e.number("value");
         coef.stderr_ = e.optNumber("stderr");
         coef.source = e.string("source");
@@ -116,6 +116,13 @@ CoefficientSet parseCoefficientSet(const std::string& text, const std::string& f
         if (coef.uNum && *coef.uNum < 0) e.fail("u_num", "must not be negative");
         coef.uNumMethod = e.string("u_num_method");
         if (!coef.uNumMethod.empty() && !coef.uNum) e.fail("u_num_method", "given without u_num");
+        if (e.has("covariance")) {
+          Reader cov = e.child("covariance");
+          for (auto ci = cov.raw().begin(); ci != cov.raw().end(); ++ci) {
+            if (termIndex(ci.key()) < 0) cov.fail(ci.key(), "unknown coefficient name");
+            coef.covariance[ci.key()] = cov.toNumber(*ci, ci.key());
+          }
+        }
       } else {
         coef.value = c.toNumber(*it, key);
       }
@@ -229,6 +236,33 @@ void CoefficientSet::validate() const {
       throw InputError(f, "coefficients." + key,
                        fmt::format("{:g} is not a plausible prime coefficient (|value| <= 100)", c.value));
   }
+  // A fit's covariance: a variance is not negative and agrees with the standard error; the
+  // covariance of a pair is the same read from either coefficient, and no correlation exceeds 1.
+  for (const auto& [key, c] : coefficients) {
+    for (const auto& [other, cov] : c.covariance) {
+      const std::string at = "coefficients." + key + ".covariance." + other;
+      if (!std::isfinite(cov)) throw InputError(f, at, "must be finite");
+      if (other == key) {
+        if (cov < 0) throw InputError(f, at, "a variance must not be negative");
+        if (c.stderr_ && std::abs(std::sqrt(cov) - *c.stderr_) > 1e-6 * *c.stderr_ + 1e-300)
+          throw InputError(f, at, fmt::format("variance {:g} is not stderr^2 = {:g}", cov, *c.stderr_ * *c.stderr_));
+        continue;
+      }
+      const auto it = coefficients.find(other);
+      if (it == coefficients.end()) continue;  // a term of the fit the set did not take
+      const auto back = it->second.covariance.find(key);
+      if (back != it->second.covariance.end() &&
+          std::abs(back->second - cov) > 1e-9 * std::max(std::abs(cov), std::abs(back->second)) + 1e-300)
+        throw InputError(
+            f, at,
+            fmt::format("{:g} differs from coefficients.{}.covariance.{} = {:g}", cov, other, key, back->second));
+      const auto vi = c.covariance.find(key);
+      const auto vj = it->second.covariance.find(other);
+      if (vi != c.covariance.end() && vj != it->second.covariance.end() &&
+          cov * cov > (1 + 1e-9) * vi->second * vj->second + 1e-300)
+        throw InputError(f, at, "a correlation beyond ±1 (not a covariance matrix)");
+    }
+  }
   const Inertia& I = mass.inertia;
   positive(I.Ixx, "mass_properties.inertia.Ixx");
   positive(I.Iyy, "mass_properties.inertia.Iyy");
@@ -298,6 +332,7 @@ std::string toJson(const CoefficientSet& s) {
     if (!c.source.empty()) e["source"] = c.source;
     if (c.uNum) e["u_num"] = *c.uNum;
     if (!c.uNumMethod.empty()) e["u_num_method"] = c.uNumMethod;
+    if (!c.covariance.empty()) e["covariance"] = c.covariance;
     coefs[k] = e;
   }
   j["coefficients"] = coefs;

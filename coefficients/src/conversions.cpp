@@ -118,6 +118,7 @@ CoefficientSet withOrigin(const CoefficientSet& set, double newOriginAftOfNose) 
 
   CoefficientSet out = set;
   std::map<std::string, Coefficient> coefs;
+  bool anyChanged = false;
   for (const auto& [idx, k] : dimensional) {
     const Term& t = terms[idx];
     Coefficient nc;
@@ -127,11 +128,18 @@ CoefficientSet withOrigin(const CoefficientSet& set, double newOriginAftOfNose) 
     if (old == set.coefficients.end()) nc.source = "derived by moving the origin";
     // Standard errors do not transfer exactly (covariances are unknown); keep the old
     // one only when the value is unchanged.
-    if (old != set.coefficients.end() && nc.stderr_ &&
-        std::abs(nc.value - old->second.value) > 1e-15 * std::abs(nc.value))
+    if (old != set.coefficients.end() && std::abs(nc.value - old->second.value) > 1e-15 * std::abs(nc.value)) {
       nc.stderr_.reset();
+      nc.uNum.reset();
+      nc.uNumMethod.clear();
+      anyChanged = true;
+    }
     coefs[t.name] = nc;
   }
+  // A moved value mixes the fit's terms: their covariances would need the full transformation,
+  // so none is kept rather than a wrong one.
+  if (anyChanged)
+    for (auto& [key, c] : coefs) c.covariance.clear();
   out.coefficients = coefs;
 
   // Mass properties: positions relative to the new origin, inertia by the parallel-axis

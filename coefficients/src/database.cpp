@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,7 +39,8 @@ CREATE TABLE IF NOT EXISTS fits (
   runs TEXT NOT NULL, created TEXT NOT NULL DEFAULT (datetime('now')));
 CREATE TABLE IF NOT EXISTS fitted (
   fit INTEGER NOT NULL REFERENCES fits(id), name TEXT NOT NULL, value REAL NOT NULL, stderr REAL NOT NULL,
-  r_squared REAL, points INTEGER, range_min REAL, range_max REAL, model TEXT, PRIMARY KEY (fit, name));
+  r_squared REAL, points INTEGER, range_min REAL, range_max REAL, model TEXT, covariance TEXT, u_num REAL,
+  u_num_method TEXT, PRIMARY KEY (fit, name));
 )sql";
 
 // A prepared statement, finalised on scope exit.
@@ -132,7 +134,7 @@ Database::Database(const std::filesystem::path& file) : impl_(std::make_unique<I
     throw InputError(impl_->file, "(database)", msg);
   }
   sqlite3_busy_timeout(impl_->db, 10000);
-  bool upgradeFrom1 = false;
+  int upgradeFrom = 0;  // the older schema version found, 0 when current or new
   try {
     // A damaged page or an edit that broke the file's structure is found before anything is read.
     {
@@ -158,8 +160,8 @@ Database::Database(const std::filesystem::path& file) : impl_(std::make_unique<I
                   impl_->file);
       if (sqlite3_step(q.s) == SQLITE_ROW) {
         const std::string v = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
-        if (v == "1")
-          upgradeFrom1 = true;
+        if (v == "1" || v == "2")
+          upgradeFrom = std::stoi(v);
         else if (v != std::to_string(kSchemaVersion))
           throw InputError(
               impl_->file, "schema_version",
@@ -167,12 +169,23 @@ Database::Database(const std::filesystem::path& file) : impl_(std::make_unique<I
       }
     }
     impl_->exec("BEGIN IMMEDIATE");
-    if (upgradeFrom1) {
+    if (upgradeFrom == 1) {
       // Version 1 had no run checksums: add the column and seal the runs as they are now (an
       // edit made before the upgrade cannot be told from the original).
       impl_->exec("ALTER TABLE runs ADD COLUMN checksum TEXT");
       sealRuns();
-      impl_->exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+    }
+    if (upgradeFrom == 1 || upgradeFrom == 2) {
+      // Version 2 kept a fitted coefficient's standard error only: add its covariance with the
+      // fit's other terms and its discretisation uncertainty (empty for the fits stored before).
+      for (const char* column : {"covariance TEXT", "u_num REAL", "u_num_method TEXT"}) {
+        const std::string name = std::string(column).substr(0, std::string(column).find(' '));
+        Statement has(impl_->db, "SELECT count(*) FROM pragma_table_info('fitted') WHERE name = ?", impl_->file);
+        sqlite3_bind_text(has.s, 1, name.c_str(), -1, SQLITE_TRANSIENT);
+        if (sqlite3_step(has.s) == SQLITE_ROW && sqlite3_column_int(has.s, 0) == 0)
+          impl_->exec(("ALTER TABLE fitted ADD COLUMN " + std::string(column)).c_str());
+      }
+      impl_->exec("UPDATE meta SET value = '3' WHERE key = 'schema_version'");
     }
     impl_->exec(kSchema);
     impl_->exec(
@@ -419,8 +432,8 @@ std::int64_t Database::insertFit(std::int64_t campaign, const std::vector<Fitted
     }
     for (const auto& c : coefficients) {
       Statement ins(impl_->db,
-                    "INSERT INTO fitted (fit, name, value, stderr, r_squared, points, range_min, range_max, model) "
-                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                    "INSERT INTO fitted (fit, name, value, stderr, r_squared, points, range_min, range_max, model, "
+                    "covariance, u_num, u_num_method) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                     impl_->file);
       sqlite3_bind_int64(ins.s, 1, id);
       sqlite3_bind_text(ins.s, 2, c.name.c_str(), -1, SQLITE_TRANSIENT);
@@ -431,6 +444,14 @@ std::int64_t Database::insertFit(std::int64_t campaign, const std::vector<Fitted
       sqlite3_bind_double(ins.s, 7, c.rangeMin);
       sqlite3_bind_double(ins.s, 8, c.rangeMax);
       sqlite3_bind_text(ins.s, 9, c.model.c_str(), -1, SQLITE_TRANSIENT);
+      const std::string cov =
+          nlohmann::json(c.covariance).dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
+      sqlite3_bind_text(ins.s, 10, cov.c_str(), -1, SQLITE_TRANSIENT);
+      if (c.uNum)
+        sqlite3_bind_double(ins.s, 11, *c.uNum);
+      else
+        sqlite3_bind_null(ins.s, 11);
+      sqlite3_bind_text(ins.s, 12, c.uNumMethod.c_str(), -1, SQLITE_TRANSIENT);
       impl_->step(ins);
     }
     impl_->exec("COMMIT");
@@ -443,7 +464,8 @@ std::int64_t Database::insertFit(std::int64_t campaign, const std::vector<Fitted
 
 std::vector<FittedCoefficient> Database::latestFit(std::int64_t campaign) const {
   Statement q(impl_->db,
-              "SELECT name, value, stderr, r_squared, points, range_min, range_max, model FROM fitted WHERE fit = "
+              "SELECT name, value, stderr, r_squared, points, range_min, range_max, model, covariance, u_num, "
+              "u_num_method FROM fitted WHERE fit = "
               "(SELECT max(id) FROM fits WHERE campaign = ?) ORDER BY rowid",
               impl_->file);
   sqlite3_bind_int64(q.s, 1, campaign);
@@ -459,6 +481,14 @@ std::vector<FittedCoefficient> Database::latestFit(std::int64_t campaign) const 
     c.rangeMax = sqlite3_column_double(q.s, 6);
     const auto* m = sqlite3_column_text(q.s, 7);
     c.model = m ? reinterpret_cast<const char*>(m) : "";
+    if (const auto* cov = sqlite3_column_text(q.s, 8)) {
+      const auto j = nlohmann::json::parse(reinterpret_cast<const char*>(cov), nullptr, false);
+      if (!j.is_object()) throw InputError(impl_->file, "fitted.covariance", "not a JSON object for " + c.name);
+      for (auto it = j.begin(); it != j.end(); ++it)
+        if (it->is_number()) c.covariance[it.key()] = it->get<double>();
+    }
+    if (sqlite3_column_type(q.s, 9) != SQLITE_NULL) c.uNum = sqlite3_column_double(q.s, 9);
+    if (const auto* um = sqlite3_column_text(q.s, 10)) c.uNumMethod = reinterpret_cast<const char*>(um);
     out.push_back(c);
   }
   return out;

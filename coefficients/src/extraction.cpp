@@ -88,8 +88,17 @@ std::vector<FittedCoefficient> extractCoefficients(const CaptiveTable& table, co
         throw InputError(table.source, std::string(toString(test)) + " / " + linear, e.what());
       }
       for (const auto& name : f.names)
-        out.push_back(
-            {name, f[name], f.errorOf(name), f.rSquared, f.points, f.xMin, f.xMax, model, covarianceOf(f, name)});
+        out.push_back({name,
+                       f[name],
+                       f.errorOf(name),
+                       f.rSquared,
+                       f.points,
+                       f.xMin,
+                       f.xMax,
+                       model,
+                       covarianceOf(f, name),
+                       {},
+                       {}});
     }
   };
   const auto armRate = [&](const CaptiveRun& r) { return o.length / r.condition.armRadius; };
@@ -111,8 +120,17 @@ std::vector<FittedCoefficient> extractCoefficients(const CaptiveTable& table, co
     if (r.condition.test == CaptiveTest::Straight && onlySwept(r)) ones.push_back(1.0), xs.push_back(r.prime[0]);
   if (ones.size() >= 2) {
     const FitResult f = fitLinear({"Xuu"}, {ones}, xs, o.fit);
-    out.push_back({"Xuu", f["Xuu"], f.errorOf("Xuu"), f.rSquared, f.points, 1.0, 1.0, "X' = Xuu u'^2 (straight tows)",
-                   covarianceOf(f, "Xuu")});
+    out.push_back({"Xuu",
+                   f["Xuu"],
+                   f.errorOf("Xuu"),
+                   f.rSquared,
+                   f.points,
+                   1.0,
+                   1.0,
+                   "X' = Xuu u'^2 (straight tows)",
+                   covarianceOf(f, "Xuu"),
+                   {},
+                   {}});
   }
   return out;
 }
@@ -162,11 +180,17 @@ std::vector<FittedCoefficient> jointFit(const CaptiveTable& table, char equation
   }
   std::vector<FittedCoefficient> out;
   for (std::size_t j = 0; j < used.size(); ++j)
-    out.push_back({used[j], f.value[Eigen::Index(j)], f.standardError[Eigen::Index(j)], f.rSquared, f.points,
+    out.push_back({used[j],
+                   f.value[Eigen::Index(j)],
+                   f.standardError[Eigen::Index(j)],
+                   f.rSquared,
+                   f.points,
                    *std::min_element(usedCols[j].begin(), usedCols[j].end()),
                    *std::max_element(usedCols[j].begin(), usedCols[j].end()),
                    "joint " + E + "' over all " + (lateral ? "horizontal" : "vertical") + "-plane tests",
-                   covarianceOf(f, used[j])});
+                   covarianceOf(f, used[j]),
+                   {},
+                   {}});
   return out;
 }
 
@@ -183,7 +207,14 @@ CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedC
     if (!findTerm(c.name)) continue;  // fit-only companions (e.g. Ydr|dr|) are not catalogue terms
     if (strips && c.name.find('|') != std::string::npos) continue;
     s.set(c.name, c.value, source + ": Ceres fit, " + c.model);
-    s.coefficients[c.name].stderr_ = c.standardError;
+    auto& e = s.coefficients[c.name];
+    e.stderr_ = c.standardError;
+    // The fit's covariance with the terms the set takes (the marginal of the kept ones).
+    e.covariance.clear();
+    for (const auto& [other, cov] : c.covariance)
+      if (findTerm(other) && !(strips && other.find('|') != std::string::npos)) e.covariance[other] = cov;
+    if (!e.covariance.empty()) e.covariance[c.name] = c.standardError * c.standardError;  // round-off below 0
+    if (c.uNum) e.uNum = c.uNum, e.uNumMethod = c.uNumMethod;
     ++taken;
   }
   // Added masses: X'_i of acceleration j' is −m'_ij (the non-circulatory panel solution).
@@ -191,6 +222,7 @@ CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedC
     if (!findTerm(key)) continue;
     s.set(key, -A(i, j), source + ": panel-method added mass");
     s.coefficients[key].stderr_.reset();
+    s.coefficients[key].covariance.clear();
     ++taken;
   }
   // Estimates of the base that a computed value replaced are no longer estimates.

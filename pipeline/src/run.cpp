@@ -74,7 +74,6 @@ RunSummary run(const RunOptions& o) {
   s.fitted = co::extractCoefficients(s.batch.table(o.vehicleFile.string()), eo);
   info(fitsTable(s.fitted, vf.simulation.referenceSet, vf.reference.length));
   manta::writeFileAtomic(s.fitsJson, fitsJson(s.fitted, o.vehicleFile.string(), vf.reference.length));
-  db.insertFit(store.campaign, s.fitted, "manta run: seed extraction rules");
   // 3. The coefficient set: the fits and added masses with the file's mass properties,
   // propulsion and control limits (a base set fills only what the file lacks).
   VehicleProperties vp;
@@ -108,10 +107,17 @@ RunSummary run(const RunOptions& o) {
         e.uNum = c.study.uncertainty;
         e.uNumMethod = s.study->method(c);
       }
+    // The database keeps each fitted coefficient's U_num with its fit.
+    for (auto& f : s.fitted)
+      for (const auto& c : s.study->coefficients)
+        if (c.name == f.name) f.uNum = c.study.uncertainty, f.uNumMethod = s.study->method(c);
     manta::writeFileAtomic(s.outDir / "uncertainty.json", discretisationStudyJson(*s.study));
     info(discretisationStudyTable(*s.study, s.fitted));
     info(fmt::format("      wrote {}\n", (s.outDir / "uncertainty.json").string()));
   }
+  db.insertFit(store.campaign, s.fitted,
+               o.uncertainty ? "manta run --uncertainty: seed extraction rules, U_num from three meshes"
+                             : "manta run: seed extraction rules");
   co::writeCoefficientSet(s.set, s.setFile);
   info(fmt::format("[3/4] coefficient set {}\n", s.setFile.string()));
   for (const auto& n : vp.notes) info("      " + n + "\n");

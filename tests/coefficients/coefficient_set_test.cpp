@@ -36,6 +36,40 @@ TEST(CoefficientSet, JsonRoundTripIsExact) {
   EXPECT_EQ(toJson(s), toJson(t));
 }
 
+// A fit's covariance and U_num travel in the set file exactly; a covariance that is not one (a pair
+// that differs read from either side, a correlation beyond 1) is refused by its key.
+TEST(CoefficientSet, FitCovarianceRoundTripsAndIsChecked) {
+  auto s = manta::test::nps();
+  s.sourceFile = "cov.json";
+  auto& yv = s.coefficients.at("Yv");
+  auto& yr = s.coefficients.at("Yr");
+  yv.stderr_ = 1e-3;
+  yr.stderr_ = 2e-3;
+  yv.covariance = {{"Yv", 1e-6}, {"Yr", -1.2e-6}};
+  yr.covariance = {{"Yr", 4e-6}, {"Yv", -1.2e-6}};
+  yv.uNum = 5e-4;
+  yv.uNumMethod = "GCI";
+  const auto t = parseCoefficientSet(toJson(s), "cov.json");
+  EXPECT_EQ(t.coefficients.at("Yv").covariance, yv.covariance);
+  EXPECT_EQ(t.coefficients.at("Yr").covariance, yr.covariance);
+  EXPECT_EQ(*t.coefficients.at("Yv").uNum, 5e-4);
+  auto bad = s;
+  bad.coefficients.at("Yr").covariance["Yv"] = -1.1e-6;
+  try {
+    bad.validate();
+    ADD_FAILURE() << "an asymmetric covariance was accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("coefficients\\.Y[vr]\\.covariance\\.Y[rv]: .* differs")))
+        << e.what();
+  }
+  bad = s;
+  bad.coefficients.at("Yv").covariance["Yr"] = bad.coefficients.at("Yr").covariance["Yv"] = -3e-6;  // |rho| = 1.5
+  EXPECT_THROW(bad.validate(), InputError);
+  bad = s;
+  bad.coefficients.at("Yv").covariance["Yv"] = 4e-6;  // not stderr^2
+  EXPECT_THROW(bad.validate(), InputError);
+}
+
 namespace {
 void expectError(const std::string& file, const std::string& keyRegex) {
   try {

@@ -88,6 +88,49 @@ TEST(Database, FitsKeepTheirCoefficientsAndProvenance) {
   EXPECT_EQ(latest[0].model, "Y' = Yv v' + Yv|v| v'|v'|");
 }
 
+// A fitted coefficient keeps its covariance with the fit's other terms and its U_num, exactly.
+TEST(Database, FitsKeepCovarianceAndDiscretisationUncertainty) {
+  const std::string f = freshFile("fits_cov.db");
+  Database db(f);
+  const auto c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
+  FittedCoefficient yv{"Yv", -0.0305, 4.9e-5, 0.99999, 15, -0.24, 0.24, "Y' = Yv v' + Yv|v| v'|v'|", {}};
+  yv.covariance = {{"Yv", 4.9e-5 * 4.9e-5}, {"Yv|v|", -1.3e-9 / 3}};
+  yv.uNum = 2.5e-4;
+  yv.uNumMethod = "GCI monotone p = 2.00, F_s = 1.25";
+  FittedCoefficient nv{"Nv", -0.0149, 2.4e-5, 0.99998, 15, -0.24, 0.24, "N' = ...", {}};
+  db.insertFit(c, {yv, nv}, "with U_num");
+  const auto got = db.latestFit(c);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].covariance, yv.covariance);
+  ASSERT_TRUE(got[0].uNum.has_value());
+  EXPECT_DOUBLE_EQ(*got[0].uNum, 2.5e-4);
+  EXPECT_EQ(got[0].uNumMethod, yv.uNumMethod);
+  EXPECT_TRUE(got[1].covariance.empty());
+  EXPECT_FALSE(got[1].uNum.has_value());
+}
+
+// A version-2 database (fits without covariance or U_num) is upgraded on open; its fits still read.
+TEST(Database, AVersionTwoDatabaseIsUpgraded) {
+  const std::string f = freshFile("v2.db");
+  std::int64_t c = 0;
+  {
+    Database db(f);
+    c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
+    db.insertFit(c, {{"Yv", -0.03, 1e-5, 1, 5, -0.1, 0.1, "Y' = ...", {}}}, "old fit");
+  }
+  editWithSqlite(f,
+                 "ALTER TABLE fitted DROP COLUMN covariance; ALTER TABLE fitted DROP COLUMN u_num; ALTER TABLE "
+                 "fitted DROP COLUMN u_num_method; UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  Database db(f);
+  const auto got = db.latestFit(c);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_DOUBLE_EQ(got[0].value, -0.03);
+  EXPECT_FALSE(got[0].uNum.has_value());
+  // and a new fit with a covariance goes into the upgraded table
+  db.insertFit(c, {{"Nv", -0.01, 1e-5, 1, 5, -0.1, 0.1, "N' = ...", {{"Nv", 1e-10}}}}, "new fit");
+  EXPECT_DOUBLE_EQ(db.latestFit(c)[0].covariance.at("Nv"), 1e-10);
+}
+
 // Another schema version, an SQLite file of something else, and a file that is not a
 // database are refused by name; none of them is modified.
 TEST(Database, ForeignFilesAreRefused) {
@@ -102,7 +145,7 @@ TEST(Database, ForeignFilesAreRefused) {
       EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
     }
   };
-  refuses(f, "old.db: schema_version: database schema version 0; this manta reads version 2");
+  refuses(f, "old.db: schema_version: database schema version 0; this manta reads version 3");
   const std::string other = freshFile("other.db");
   editWithSqlite(other, "CREATE TABLE t (x)");
   refuses(other, "other.db: schema_version: an SQLite file, but not a manta database");

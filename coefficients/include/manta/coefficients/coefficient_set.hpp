@@ -55,6 +55,9 @@ struct Coefficient {
   /// and how it was obtained (the convergence type, order, safety factor, meshes).
   std::optional<double> uNum;
   std::string uNumMethod;
+  /// Covariance of the fit's estimate with every coefficient of the same fit (itself included:
+  /// the variance), prime units; empty when the value did not come from a fit.
+  std::map<std::string, double> covariance;
 };
 
 /// One hull cross-flow strip (spec §2.5), midpoint rule.

@@ -24,7 +24,9 @@ namespace manta::coefficients {
 
 class Database {
  public:
-  static constexpr int kSchemaVersion = 2;  ///< 2: runs carry a checksum (1 is upgraded on open)
+  /// 2: runs carry a checksum; 3: fitted coefficients carry their covariance and U_num (1 and 2 are
+  /// upgraded on open).
+  static constexpr int kSchemaVersion = 3;
 
   /// Opens (creating if needed) the database file. Throws InputError naming the file for a
   /// file that is not an SQLite database, fails SQLite's quick integrity check, or has another

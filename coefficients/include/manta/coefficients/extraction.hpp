@@ -18,6 +18,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ struct FittedCoefficient {
   std::string model;                  ///< the model form, e.g. "Y' = Yv v' + Yv|v| v'|v'|"
   /// Covariance with every term of the same fit (itself included: the variance, standardError²).
   std::map<std::string, double> covariance;
+  /// Discretisation uncertainty U_num (grid_convergence.hpp) and how it was obtained, when a
+  /// three-mesh study gave one.
+  std::optional<double> uNum;
+  std::string uNumMethod;
 };
 
 struct ExtractionOptions {
