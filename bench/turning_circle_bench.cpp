@@ -6,6 +6,7 @@
 
 #include "manta/common/units.hpp"
 #include "manta/maneuvers/maneuvers.hpp"
+#include "manta/maneuvers/sensitivity.hpp"
 
 namespace {
 
@@ -65,6 +66,26 @@ void rightHandSide(benchmark::State& state) {
 }
 
 }  // namespace
+
+// Issue 17: forward sensitivities of the same 600 s turn with respect to 12 coefficients, at most
+// 10 times the cost of the turn alone (compare with turningCircle/bdf_sample_0_5s).
+void turningCircleSensitivities(benchmark::State& state) {
+  const manta::eom::VehicleModel model(suboff());
+  manta::maneuvers::ManeuverOptions o;
+  o.speed = 3.3439;
+  o.duration = 600;
+  const std::vector<std::string> keys = {"Yv",    "Yr",    "Nv", "Nr", "Ydr", "Ndr",
+                                         "Yvdot", "Nrdot", "Zw", "Mw", "Zq",  "Mq"};
+  long steps = 0;
+  for (auto _ : state) {
+    manta::maneuvers::TurningCircleResult r;
+    auto s = manta::maneuvers::turningCircleSensitivities(model, 20 * manta::kRadPerDeg, o, keys, &r);
+    benchmark::DoNotOptimize(s.derivative.data());
+    steps = r.simulation.stats.steps;
+  }
+  state.counters["steps"] = double(steps);
+}
+BENCHMARK(turningCircleSensitivities)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(turningCircle, bdf_sample_0_5s, manta::eom::IntegrationMethod::BDF, 0.5)
     ->Unit(benchmark::kMillisecond);

@@ -9,9 +9,11 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace manta::eom {
@@ -45,10 +47,16 @@ struct Cvode {
   N_Vector y = nullptr, abstol = nullptr, dense = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
-  SUNNonlinearSolver NLS = nullptr;
+  SUNNonlinearSolver NLS = nullptr, NLSsens = nullptr;
+  N_Vector* yS = nullptr;  // sensitivities, Ns of them
+  N_Vector* ySdense = nullptr;
+  int Ns = 0;
   void* mem = nullptr;
   ~Cvode() {
     if (mem) CVodeFree(&mem);
+    if (NLSsens) SUNNonlinSolFree(NLSsens);
+    if (yS) N_VDestroyVectorArray(yS, Ns);
+    if (ySdense) N_VDestroyVectorArray(ySdense, Ns);
     if (LS) SUNLinSolFree(LS);
     if (NLS) SUNNonlinSolFree(NLS);
     if (A) SUNMatDestroy(A);
@@ -79,21 +87,67 @@ struct UserData {
   Controller* controller;
   Workspace ws;
   StateVector x, xdot;
+  // Forward sensitivities (empty without): the coefficients and each ODE state's magnitude
+  // scale for the difference quotients, |y| + atol/rtol.
+  std::vector<CoefficientParameter> parameters;
+  std::array<double, kOde> floor{};
 };
 
-void fullDerivative(sunrealtype t, N_Vector y, UserData* d) {
-  toState(N_VGetArrayPointer(y), nullptr, d->x);
+// The ODE's right-hand side at (t, y) into out (kOde values), with the controller's commands.
+void evalOde(UserData* d, double t, const double* y, double* out) {
+  toState(y, nullptr, d->x);
   const Commands cmd = d->controller->commands(t, d->x.data());
   stateDerivative(*d->model, d->ws, d->x.data(), cmd, d->xdot.data());
+  for (int i = 0; i < kOde; ++i) out[i] = d->xdot[kOdeToState[i]];
 }
 
 int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* d = static_cast<UserData*>(user);
   const double* yy = N_VGetArrayPointer(y);
   if (std::abs(std::cos(yy[8])) < 1e-6) return -1;  // Euler singularity at theta = ±90° (spec §1.4)
-  fullDerivative(t, y, d);
-  double* out = N_VGetArrayPointer(ydot);
-  for (int i = 0; i < kOde; ++i) out[i] = d->xdot[kOdeToState[i]];
+  evalOde(d, t, yy, N_VGetArrayPointer(ydot));
+  return 0;
+}
+
+// The step of a difference quotient along direction s from y: 1e-7 of each state's magnitude at
+// the most (near the square root of the round-off: a forward difference's truncation and
+// round-off errors are then both ~1e-8 relative).
+double directionStep(const UserData* d, const double* y, const double* s) {
+  double worst = 0;
+  for (int i = 0; i < kOde; ++i) worst = std::max(worst, std::abs(s[i]) / (std::abs(y[i]) + d->floor[i]));
+  return worst > 0 ? 1e-7 / worst : 0.0;
+}
+
+// (∂f/∂y) s by a forward difference along s from f = f(t, y), into out.
+void directional(UserData* d, double t, const double* y, const double* f, const double* s, double* out) {
+  const double eps = directionStep(d, y, s);
+  if (eps == 0) {
+    for (int i = 0; i < kOde; ++i) out[i] = 0;
+    return;
+  }
+  double yp[kOde], fp[kOde];
+  for (int i = 0; i < kOde; ++i) yp[i] = y[i] + eps * s[i];
+  evalOde(d, t, yp, fp);
+  for (int i = 0; i < kOde; ++i) out[i] = (fp[i] - f[i]) / eps;
+}
+
+// CVODES' sensitivity right-hand side (CVSensRhsFn): ṡ_j = (∂f/∂y) s_j + ∂f/∂c'_j.
+int sensitivityRhs(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector* yS, N_Vector* ySdot, void* user,
+                   N_Vector, N_Vector) {
+  auto* d = static_cast<UserData*>(user);
+  const double* yy = N_VGetArrayPointer(y);
+  const double* f = N_VGetArrayPointer(ydot);
+  StateVector x, xdot, dxdot;
+  toState(yy, nullptr, x);
+  xdot.setZero();
+  for (int i = 0; i < kOde; ++i) xdot[kOdeToState[i]] = f[i];
+  const Commands cmd = d->controller->commands(t, x.data());
+  for (int j = 0; j < Ns; ++j) {
+    double* out = N_VGetArrayPointer(ySdot[j]);
+    directional(d, t, yy, f, N_VGetArrayPointer(yS[j]), out);
+    coefficientDerivative(*d->model, d->parameters[std::size_t(j)], x.data(), cmd, xdot.data(), dxdot.data());
+    for (int i = 0; i < kOde; ++i) out[i] += dxdot[kOdeToState[i]];
+  }
   return 0;
 }
 
@@ -129,6 +183,7 @@ class StepPolynomial {
     check(CVodeGetNumSteps(mem_, &steps), "CVodeGetNumSteps");
     if (steps == steps_ && tn == tn_) return;
     steps_ = steps, tn_ = tn;
+    ++loads_;
     check(CVodeGetLastOrder(mem_, &order_), "CVodeGetLastOrder");
     double factorial = 1;
     for (int k = 0; k <= order_; ++k) {
@@ -140,6 +195,9 @@ class StepPolynomial {
   }
   /// After a re-initialisation the history is gone: the next load() reads afresh.
   void reset() { steps_ = -1; }
+  long loadCount() const { return loads_; }
+  int order() const { return order_; }
+  double tn() const { return tn_; }
   /// The state (kOde values) at t inside the step.
   void evaluate(double t, double* y) const {
     const double s = t - tn_;
@@ -151,10 +209,80 @@ class StepPolynomial {
  private:
   void* mem_;
   N_Vector work_;
-  long steps_ = -1;
+  long steps_ = -1, loads_ = 0;
   double tn_ = 0;
   int order_ = 0;
   double coef_[6][kOde] = {};
+};
+
+// The sensitivities' interpolating polynomial of the last step (CVodeGetSensDky), like
+// StepPolynomial's for the state.
+class SensitivityPolynomial {
+ public:
+  SensitivityPolynomial(void* mem, N_Vector* work, int Ns) : mem_(mem), work_(work), ns_(Ns) {
+    coef_.assign(std::size_t(6 * Ns * kOde), 0.0);
+  }
+  int count() const { return ns_; }
+  void load(const StepPolynomial& step) {
+    if (step.loadCount() == loaded_) return;
+    loaded_ = step.loadCount();
+    order_ = step.order();
+    tn_ = step.tn();
+    double factorial = 1;
+    for (int k = 0; k <= order_; ++k) {
+      if (k > 0) factorial *= k;
+      check(CVodeGetSensDky(mem_, tn_, k, work_), "CVodeGetSensDky");
+      for (int j = 0; j < ns_; ++j) {
+        const double* d = N_VGetArrayPointer(work_[j]);
+        for (int i = 0; i < kOde; ++i) at(k, j)[i] = d[i] / factorial;
+      }
+    }
+  }
+  /// Sensitivity j (kOde values) at t inside the step.
+  void evaluate(double t, int j, double* s) const {
+    const double h = t - tn_;
+    for (int i = 0; i < kOde; ++i) s[i] = at(order_, j)[i];
+    for (int k = order_ - 1; k >= 0; --k)
+      for (int i = 0; i < kOde; ++i) s[i] = s[i] * h + at(k, j)[i];
+  }
+
+ private:
+  double* at(int k, int j) { return coef_.data() + std::size_t((k * ns_ + j) * kOde); }
+  const double* at(int k, int j) const { return coef_.data() + std::size_t((k * ns_ + j) * kOde); }
+  void* mem_;
+  N_Vector* work_;
+  int ns_;
+  long loaded_ = -1;
+  int order_ = 0;
+  double tn_ = 0;
+  std::vector<double> coef_;
+};
+
+// The linearised kinematics (spec §1.4): the rows of d(ẋ0, ẏ0)/d(u, v, w, φ, θ, ψ) at the ODE
+// state y, so that a position's sensitivity rate is J s (one set of sines and cosines per node).
+struct PositionJacobian {
+  static constexpr int kColumns[6] = {0, 1, 2, 7, 8, 9};  // u v w phi theta psi in the ODE state
+  double J[2][6];
+  explicit PositionJacobian(const double* y) {
+    const double u = y[0], v = y[1], w = y[2];
+    const double cf = std::cos(y[7]), sf = std::sin(y[7]), ct = std::cos(y[8]), st = std::sin(y[8]);
+    const double cp = std::cos(y[9]), sp = std::sin(y[9]);
+    const double xv = cp * st * sf - sp * cf, xw = cp * st * cf + sp * sf;
+    const double yv = sp * st * sf + cp * cf, yw = sp * st * cf - cp * sf;
+    const double xDot = u * cp * ct + v * xv + w * xw, yDot = u * sp * ct + v * yv + w * yw;
+    const double rx[6] = {cp * ct,
+                          xv,
+                          xw,
+                          v * xw - w * xv,  // d/dphi: d(xv)/dphi = xw, d(xw)/dphi = -xv
+                          cp * (-u * st + v * ct * sf + w * ct * cf),
+                          -yDot};
+    const double ry[6] = {sp * ct, yv, yw, v * yw - w * yv, sp * (-u * st + v * ct * sf + w * ct * cf), xDot};
+    for (int k = 0; k < 6; ++k) J[0][k] = rx[k], J[1][k] = ry[k];
+  }
+  void apply(const double* s, double* out) const {
+    out[0] = out[1] = 0;
+    for (int k = 0; k < 6; ++k) out[0] += J[0][k] * s[kColumns[k]], out[1] += J[1][k] * s[kColumns[k]];
+  }
 };
 
 // The horizontal position (x0, y0) over the steps' polynomials. The position's rate is the
@@ -166,11 +294,16 @@ class StepPolynomial {
 class PositionQuadrature {
  public:
   static constexpr double kMaxAngleStep = 0.5;  ///< [rad] per sub-interval
-  PositionQuadrature(const StepPolynomial& step, double t, double x0, double y0) : step_(step), t_(t) {
+  PositionQuadrature(const StepPolynomial& step, const SensitivityPolynomial* sens, double t, double x0, double y0)
+      : step_(step), sens_(sens), t_(t) {
     pos_[0] = x0, pos_[1] = y0;
+    if (sens_) posS_.assign(std::size_t(2 * sens_->count()), 0.0);
   }
   double x() const { return pos_[0]; }
   double y() const { return pos_[1]; }
+  /// d x0/dc'_j, d y0/dc'_j.
+  double xS(int j) const { return posS_[std::size_t(2 * j)]; }
+  double yS(int j) const { return posS_[std::size_t(2 * j + 1)]; }
   /// Integrate on from the last time to tb, both inside the step's interval; leaves the state
   /// at tb in `yb`.
   void advanceTo(double tb, double* yb) {
@@ -194,6 +327,15 @@ class PositionQuadrature {
         kinematics(y, y + 7, posDot, eulerDot);
         pos_[0] += 0.5 * h * weight[j] * posDot[0];
         pos_[1] += 0.5 * h * weight[j] * posDot[1];
+        if (!sens_) continue;
+        const PositionJacobian jac(y);
+        for (int p = 0; p < sens_->count(); ++p) {
+          double sp[kOde], rate[2];
+          sens_->evaluate(mid + 0.5 * h * node[j], p, sp);
+          jac.apply(sp, rate);
+          posS_[std::size_t(2 * p)] += 0.5 * h * weight[j] * rate[0];
+          posS_[std::size_t(2 * p + 1)] += 0.5 * h * weight[j] * rate[1];
+        }
       }
     }
     t_ = tb;
@@ -206,19 +348,22 @@ class PositionQuadrature {
     return std::max({std::abs(y[3]), std::abs(y[4]), std::abs(y[5])}) / std::max(1e-6, std::abs(std::cos(y[8])));
   }
   const StepPolynomial& step_;
+  const SensitivityPolynomial* sens_;
   double t_, pos_[2];
+  std::vector<double> posS_;
 };
 
 }  // namespace
 
 SimulationResult simulate(const VehicleModel& model, Controller& controller, const StateVector& x0, double t0,
-                          double tEnd, double sampleInterval, const IntegratorOptions& options) {
+                          double tEnd, double sampleInterval, const IntegratorOptions& options,
+                          const SensitivityOptions* sensitivity) {
   options.validate();
   if (!(sampleInterval > 0)) throw std::invalid_argument("output.sample_interval: must be positive");
   if (!(tEnd > t0)) throw std::invalid_argument("duration: must be positive");
 
   SimulationResult result;
-  UserData data{&model, &controller, {}, StateVector::Zero(), StateVector::Zero()};
+  UserData data{&model, &controller, {}, StateVector::Zero(), StateVector::Zero(), {}, {}};
   Cvode cv;
   check(SUNContext_Create(nullptr, &cv.ctx), "SUNContext_Create");
   cv.y = N_VNew_Serial(kOde, cv.ctx);
@@ -262,8 +407,38 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
   const int nEvents = controller.eventCount();
   if (nEvents > 0) check(CVodeRootInit(cv.mem, nEvents, roots), "CVodeRootInit");
   std::vector<int> fired(static_cast<std::size_t>(std::max(nEvents, 1)));
+
+  // Forward sensitivities (CVODES, staggered corrector).
+  const int Ns = sensitivity ? static_cast<int>(sensitivity->coefficients.size()) : 0;
+  if (Ns > 0) {
+    for (const auto& key : sensitivity->coefficients) data.parameters.emplace_back(model, key);
+    for (int i = 0; i < kOde; ++i) data.floor[std::size_t(i)] = at[i] / options.relativeTolerance;
+    cv.Ns = Ns;
+    cv.yS = N_VCloneVectorArray(Ns, cv.y);
+    cv.ySdense = N_VCloneVectorArray(Ns, cv.y);
+    for (int j = 0; j < Ns; ++j) N_VConst(0.0, cv.yS[j]);  // the initial state does not depend on c'
+    check(CVodeSensInit(cv.mem, Ns, CV_STAGGERED, sensitivityRhs, cv.yS), "CVodeSensInit");
+    // Tolerances of s_j from the states' by the coefficient's magnitude (|c'|, or 1e-3, a
+    // typical prime coefficient, for one at zero): the error in c' s_j is held to the states'.
+    std::vector<double> pbar;
+    for (const auto& key : sensitivity->coefficients) {
+      const double c = std::abs(model.set().get(key));
+      pbar.push_back(c > 0 ? c : 1e-3);
+    }
+    check(CVodeSetSensParams(cv.mem, nullptr, pbar.data(), nullptr), "CVodeSetSensParams");
+    check(CVodeSensEEtolerances(cv.mem), "CVodeSensEEtolerances");
+    check(CVodeSetSensErrCon(cv.mem, sensitivity->errorControl ? SUNTRUE : SUNFALSE), "CVodeSetSensErrCon");
+    if (options.method == IntegrationMethod::Adams) {
+      cv.NLSsens = SUNNonlinSol_FixedPointSens(Ns, cv.y, 0, cv.ctx);
+      check(CVodeSetNonlinearSolverSensStg(cv.mem, cv.NLSsens), "CVodeSetNonlinearSolverSensStg");
+    }
+    result.sensitivities.emplace();
+    result.sensitivities->coefficients = sensitivity->coefficients;
+  }
   StepPolynomial step(cv.mem, cv.dense);
-  PositionQuadrature position(step, t0, x0[idx::x0], x0[idx::y0]);
+  std::optional<SensitivityPolynomial> sens;
+  if (Ns > 0) sens.emplace(cv.mem, cv.ySdense, Ns);
+  PositionQuadrature position(step, sens ? &*sens : nullptr, t0, x0[idx::x0], x0[idx::y0]);
 
   // The full state at a time inside the last step (t_n itself where CVODE just returned).
   auto stateAt = [&](double t) {
@@ -274,14 +449,55 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
     toState(y, xy, x);
     return x;
   };
-  auto record = [&](double t, const StateVector& x) {
+  // The sensitivities at t, after stateAt(t) moved the position quadrature there.
+  auto sensitivitiesAt = [&](double t) {
+    SensitivityMatrix S = SensitivityMatrix::Zero(idx::count, Ns);
+    for (int j = 0; j < Ns; ++j) {
+      double sj[kOde];
+      sens->evaluate(t, j, sj);
+      for (int i = 0; i < kOde; ++i) S(kOdeToState[i], j) = sj[i];
+      S(idx::x0, j) = position.xS(j);
+      S(idx::y0, j) = position.yS(j);
+    }
+    return S;
+  };
+  auto record = [&](double t, const StateVector& x, const SensitivityMatrix* S = nullptr) {
     Sample s;
     s.t = t;
     s.x = x;
     s.cmd = controller.commands(t, s.x.data());
     result.samples.push_back(s);
+    if (Ns > 0) result.sensitivities->samples.push_back(S ? *S : sensitivitiesAt(t));
   };
-  record(t0, x0);
+  if (Ns > 0) {
+    const SensitivityMatrix zero = SensitivityMatrix::Zero(idx::count, Ns);
+    record(t0, x0, &zero);
+  } else {
+    record(t0, x0);
+  }
+  // An event function's directional derivative along dir (kOde values) at (t, y), and its
+  // partial derivative in time, by centred differences.
+  std::vector<double> gPlus(fired.size()), gMinus(fired.size());
+  auto eventsAt = [&](double tt, const double* y, std::vector<double>& g) {
+    StateVector xx;
+    toState(y, nullptr, xx);
+    controller.eventFunctions(tt, xx.data(), g.data());
+  };
+  auto eventDirectional = [&](double tt, const double* y, const double* dir, int i) {
+    const double eps = directionStep(&data, y, dir);
+    if (eps == 0) return 0.0;
+    double yp[kOde], ym[kOde];
+    for (int k = 0; k < kOde; ++k) yp[k] = y[k] + eps * dir[k], ym[k] = y[k] - eps * dir[k];
+    eventsAt(tt, yp, gPlus);
+    eventsAt(tt, ym, gMinus);
+    return (gPlus[std::size_t(i)] - gMinus[std::size_t(i)]) / (2 * eps);
+  };
+  auto eventTimeDerivative = [&](double tt, const double* y, int i) {
+    const double dt = 1e-6 * std::max(1.0, std::abs(tt));
+    eventsAt(tt + dt, y, gPlus);
+    eventsAt(tt - dt, y, gMinus);
+    return (gPlus[std::size_t(i)] - gMinus[std::size_t(i)]) / (2 * dt);
+  };
 
   // CVODE's counters restart at each CVodeReInit, so add them up per segment.
   auto accumulateStats = [&]() {
@@ -332,6 +548,7 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
       break;
     }
     step.load();
+    if (sens) sens->load(step);
     if (flag != CV_ROOT_RETURN) {
       samplesUpTo(t, true);
       stateAt(t);  // the position follows the steps
@@ -342,6 +559,24 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
     samplesUpTo(t, false);
     check(CVodeGetRootInfo(cv.mem, fired.data()), "CVodeGetRootInfo");
     const StateVector xe = stateAt(t);
+    // With sensitivities: the event time's derivative dt_e/dc' = -(∂g/∂y s) / (∂g/∂y f + ∂g/∂t)
+    // (the implicit function theorem on g(t_e, y(t_e; c')) = 0), the total derivative of the event
+    // state, and the jump of s where the commands switch.
+    double ye[kOde], fMinus[kOde];
+    SensitivityMatrix Sminus;
+    Eigen::RowVectorXd dtSwitch;
+    bool switchFound = false;
+    StateVector fullRate = StateVector::Zero();
+    if (Ns > 0) {
+      for (int i = 0; i < kOde; ++i) ye[i] = xe[kOdeToState[i]];
+      evalOde(&data, t, ye, fMinus);
+      Sminus = sensitivitiesAt(t);
+      for (int i = 0; i < kOde; ++i) fullRate[kOdeToState[i]] = fMinus[i];
+      double posDot[3], eulerDot[3];
+      kinematics(ye, ye + 7, posDot, eulerDot);
+      fullRate[idx::x0] = posDot[0], fullRate[idx::y0] = posDot[1];
+      dtSwitch = Eigen::RowVectorXd::Zero(Ns);
+    }
     for (int i = 0; i < nEvents; ++i)
       if (fired[i]) {
         EventRecord e;
@@ -350,10 +585,23 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
         e.direction = fired[i] > 0 ? 1 : -1;
         e.x = xe;
         result.events.push_back(e);
+        if (Ns == 0) continue;
+        Eigen::RowVectorXd dt = Eigen::RowVectorXd::Zero(Ns);
+        const double rate = eventDirectional(t, ye, fMinus, i) + eventTimeDerivative(t, ye, i);
+        for (int j = 0; j < Ns; ++j) {
+          double sj[kOde];
+          for (int k = 0; k < kOde; ++k) sj[k] = Sminus(kOdeToState[k], j);
+          const double along = eventDirectional(t, ye, sj, i);
+          dt[j] = along == 0 ? 0.0 : rate != 0 ? -along / rate : std::numeric_limits<double>::quiet_NaN();
+        }
+        // The first state event moves the switch (a time event's dt_e/dc' is zero).
+        if (!switchFound && (dt.array() != 0).any()) dtSwitch = dt, switchFound = true;
+        result.sensitivities->events.push_back(Sminus + fullRate * dt);
+        result.sensitivities->eventTimes.push_back(dt);
       }
     const auto action = controller.onEvent(t, xe.data(), fired.data());
     if (action == Controller::Action::Stop) {
-      record(t, xe);
+      record(t, xe, Ns > 0 ? &Sminus : nullptr);
       result.status.reason = SimulationStatus::Reason::StoppedByController;
       result.status.message = "stopped by the maneuver at t = " + std::to_string(t) + " s";
       break;
@@ -367,11 +615,27 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
     accumulateStats();
     check(CVodeReInit(cv.mem, t, cv.y), "CVodeReInit");
     check(CVodeSetStopTime(cv.mem, tEnd), "CVodeSetStopTime");
+    SensitivityMatrix Splus;
+    if (Ns > 0) {
+      // s+ = s- + (f- - f+) dt_e/dc': the state is continuous, its rate jumps at a time that
+      // moves with c'. The position's rate is continuous, so its sensitivities do not jump.
+      double fPlus[kOde];
+      evalOde(&data, t, ye, fPlus);
+      Splus = Sminus;
+      for (int j = 0; j < Ns; ++j) {
+        double* sj = N_VGetArrayPointer(cv.yS[j]);
+        for (int i = 0; i < kOde; ++i) {
+          sj[i] = Sminus(kOdeToState[i], j) + (fMinus[i] - fPlus[i]) * dtSwitch[j];
+          Splus(kOdeToState[i], j) = sj[i];
+        }
+      }
+      check(CVodeSensReInit(cv.mem, CV_STAGGERED, cv.yS), "CVodeSensReInit");
+    }
     position.restart(t);
     step.reset();
     ++result.stats.reinitialisations;
     if (k <= nSamples && nearly(sampleTime(k), t)) {
-      record(t, xe);
+      record(t, xe, Ns > 0 ? &Splus : nullptr);
       ++k;
     }
   }

@@ -160,11 +160,12 @@ void kinematics(const double* nu, const double* euler, double* posDot, double* e
   eulerDot[2] = (q * sf + r * cf) / ct;
 }
 
-Vector6 externalForces(const VehicleModel& model, Workspace& ws, const double* x, const Commands& cmd) {
-  const double u = x[idx::u], v = x[idx::v], w = x[idx::w], p = x[idx::p], q = x[idx::q], r = x[idx::r];
-  const double rho = model.rho(), L = model.length();
-  const double eta1 = propulsionFactor(model, u, cmd.commandSpeed);
+namespace {
 
+// The motion variables the terms multiply (terms.hpp Var), at state x with commands cmd.
+std::array<double, co::kVarCount> motionVariables(const VehicleModel& model, const double* x, const Commands& cmd) {
+  const double u = x[idx::u], v = x[idx::v], w = x[idx::w], p = x[idx::p], q = x[idx::q], r = x[idx::r];
+  const double eta1 = propulsionFactor(model, u, cmd.commandSpeed);
   std::array<double, co::kVarCount> val{};
   val[int(co::Var::u)] = u;
   val[int(co::Var::v)] = v;
@@ -183,6 +184,15 @@ Vector6 externalForces(const VehicleModel& model, Workspace& ws, const double* x
   val[int(co::Var::ds)] = x[idx::ds];
   val[int(co::Var::db)] = x[idx::db];
   val[int(co::Var::eta1)] = eta1;
+  return val;
+}
+
+}  // namespace
+
+Vector6 externalForces(const VehicleModel& model, Workspace& ws, const double* x, const Commands& cmd) {
+  const double u = x[idx::u], v = x[idx::v], w = x[idx::w], q = x[idx::q], r = x[idx::r];
+  const double rho = model.rho(), L = model.length();
+  const auto val = motionVariables(model, x, cmd);
 
   ForceBreakdown& f = ws.forces;
   f.hydrodynamic.setZero();
@@ -225,7 +235,7 @@ Vector6 externalForces(const VehicleModel& model, Workspace& ws, const double* x
   }
 
   Vector6 nu;
-  nu << u, v, w, p, q, r;
+  nu << u, v, w, x[idx::p], q, r;
   f.rigidBody = rigidBodyCoriolis(model.mass(), model.rG(), model.inertia(), nu);
   return f.total();
 }
@@ -247,6 +257,42 @@ void stateDerivative(const VehicleModel& model, Workspace& ws, const double* x, 
     const double rate = (target - x[idx::dr + i]) / a.tau;
     xdot[idx::dr + i] = std::clamp(rate, -a.rate, a.rate);
   }
+}
+
+CoefficientParameter::CoefficientParameter(const VehicleModel& model, const std::string& key) : key_(key) {
+  term_ = co::termIndex(key);
+  if (term_ < 0) throw std::invalid_argument("sensitivity parameter " + key + ": not a coefficient name (terms.hpp)");
+  const co::Term& t = co::allTerms()[term_];
+  factor_ = co::dimensionalFactor(t, model.rho(), model.length());
+  // X_prop balances the resistance at u = u_c through c = -X'uu - a - b when the set gives no c
+  // (spec §2.7 item 7), so X'uu enters the thrust too.
+  const auto& prop = model.set().propulsion;
+  propulsionXuu_ = key == "Xuu" && prop.model == co::PropulsionModel::CommandSpeed && !prop.c;
+}
+
+void coefficientDerivative(const VehicleModel& model, const CoefficientParameter& c, const double* x,
+                           const Commands& cmd, const double* xdot, double* dxdot) {
+  for (int i = 0; i < idx::count; ++i) dxdot[i] = 0;
+  const co::Term& t = co::allTerms()[c.termIndex()];
+  Eigen::Map<Vector6> out(dxdot);
+  const auto& Minv = model.massMatrixInverse();
+  const int eq = static_cast<int>(t.equation);
+  if (t.isAcceleration) {
+    // M_A(eq, j) = -(rho/2) L^n c' (the constructor), so d(M^-1 tau)/dc' = -M^-1 (dM/dc') M^-1 tau
+    // = (rho/2) L^n M^-1 e_eq nudot_j: the forces do not depend on the added masses.
+    out = c.dimensionalFactor() * xdot[accelerationColumn(t.factors[0])] * Minv.col(eq);
+    return;
+  }
+  const auto val = motionVariables(model, x, cmd);
+  Vector6 dtau = Vector6::Zero();
+  double prod = c.dimensionalFactor();
+  for (int i = 0; i < t.factorCount; ++i) prod *= val[static_cast<int>(t.factors[i])];
+  dtau[eq] = prod;
+  if (c.entersThrust()) {
+    const double q2 = 0.5 * model.rho() * model.length() * model.length();
+    dtau[0] -= q2 * cmd.commandSpeed * std::abs(cmd.commandSpeed);
+  }
+  out = Minv * dtau;
 }
 
 }  // namespace manta::eom

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "maneuver_runs.hpp"
 #include "manta/common/units.hpp"
 
 namespace manta::maneuvers {
@@ -125,49 +126,20 @@ LossOfControl lossOfControl(const eom::SimulationResult& sim, double length, con
   return l;
 }
 
-TurningCircleResult turningCircle(const eom::VehicleModel& model, double rudder, const ManeuverOptions& o) {
-  o.validate(model);
-  if (model.maxRudder() <= 0) throw std::invalid_argument("rudder: the vehicle has no rudder (controls.rudder)");
-  TurningCircleResult res;
-  if (std::abs(rudder) > model.maxRudder())
-    res.warnings.push_back("rudder angle exceeds the vehicle's limit and is saturated");
-  TurnController ctl(model, o, rudder, 0.0);
-  res.simulation = eom::simulate(model, ctl, eom::straightAhead(o.speed), 0.0, o.approachTime + o.duration,
-                                 o.sampleInterval, o.integrator);
-  if (!res.simulation.status.ok()) res.warnings.push_back(res.simulation.status.message);
-  res.lossOfControl = lossOfControl(res.simulation, model.length(), o.envelope);
-  if (res.lossOfControl.lost) res.warnings.push_back("loss of control: " + res.lossOfControl.what);
-  auto& m = res.metrics;
-  m.rudder = rudder;
-  const auto& S = res.simulation.samples;
-  const double tExec = o.approachTime;
-  // Origin position at execute (interpolated between samples is unnecessary: the execute
-  // is an event, and the approach is straight along +x0).
-  StateVector atExec = StateVector::Zero();
-  for (const auto& e : res.simulation.events)
-    if (e.index == 2) atExec = e.x;
-  if (tExec == 0) atExec = S.front().x;
-  for (const auto& e : res.simulation.events) {
-    if (e.index == 0 && !m.advance) {
-      m.advance = e.x[ix::x0] - atExec[ix::x0];
-      m.transfer = std::abs(e.x[ix::y0] - atExec[ix::y0]);
-      m.timeTo90 = e.t - tExec;
-    }
-    if (e.index == 1 && !m.tacticalDiameter) {
-      m.tacticalDiameter = std::abs(e.x[ix::y0] - atExec[ix::y0]);
-      m.timeTo180 = e.t - tExec;
-    }
-  }
-  if (S.size() < 4) return res;
-  const double L = model.length();
-  // Steady values: the last revolution (or the last quarter of the run if it is shorter).
+std::size_t detail::steadyWindowBegin(const std::vector<eom::Sample>& S, double tExec) {
+  // The last revolution (or the last quarter of the run if it is shorter).
   const double rEnd = S.back().x[ix::r];
   const double tEnd = S.back().t;
   double window = 0.25 * (tEnd - tExec);
   if (std::abs(rEnd) > 1e-9) window = std::min(window, 2 * M_PI / std::abs(rEnd));
-  Window w{0, S.size()};
-  while (w.begin < S.size() && S[w.begin].t < tEnd - window) ++w.begin;
-  w.begin = std::min(w.begin, S.size() - 2);
+  std::size_t begin = 0;
+  while (begin < S.size() && S[begin].t < tEnd - window) ++begin;
+  return std::min(begin, S.size() - 2);
+}
+
+void detail::steadyTurnMetrics(const std::vector<eom::Sample>& S, std::size_t begin, double length, double speed,
+                               TurningCircleMetrics& m) {
+  const Window w{begin, S.size()};
   m.steadyYawRate = meanOf(S, w, ix::r);
   double rMin = 1e300, rMax = -1e300, Usum = 0, betaSum = 0;
   for (std::size_t i = w.begin; i < w.end; ++i) {
@@ -196,10 +168,52 @@ TurningCircleResult turningCircle(const eom::VehicleModel& model, double rudder,
   }
   psiDot /= n, Uh /= n;
   m.steadyDiameter = std::abs(psiDot) > 0 ? 2 * Uh / std::abs(psiDot) : INFINITY;
-  m.steadyYawRatePrime = m.steadyYawRate * L / Uss;
-  m.speedRatio = Uss / o.speed;
+  m.steadyYawRatePrime = m.steadyYawRate * length / Uss;
+  m.speedRatio = Uss / speed;
   m.steadyHeel = meanOf(S, w, ix::phi);
   m.steadyPitch = meanOf(S, w, ix::theta);
+}
+
+TurningCircleResult turningCircle(const eom::VehicleModel& model, double rudder, const ManeuverOptions& o) {
+  return detail::turningCircle(model, rudder, o, nullptr);
+}
+
+TurningCircleResult detail::turningCircle(const eom::VehicleModel& model, double rudder, const ManeuverOptions& o,
+                                          const eom::SensitivityOptions* sensitivity) {
+  o.validate(model);
+  if (model.maxRudder() <= 0) throw std::invalid_argument("rudder: the vehicle has no rudder (controls.rudder)");
+  TurningCircleResult res;
+  if (std::abs(rudder) > model.maxRudder())
+    res.warnings.push_back("rudder angle exceeds the vehicle's limit and is saturated");
+  TurnController ctl(model, o, rudder, 0.0);
+  res.simulation = eom::simulate(model, ctl, eom::straightAhead(o.speed), 0.0, o.approachTime + o.duration,
+                                 o.sampleInterval, o.integrator, sensitivity);
+  if (!res.simulation.status.ok()) res.warnings.push_back(res.simulation.status.message);
+  res.lossOfControl = lossOfControl(res.simulation, model.length(), o.envelope);
+  if (res.lossOfControl.lost) res.warnings.push_back("loss of control: " + res.lossOfControl.what);
+  auto& m = res.metrics;
+  m.rudder = rudder;
+  const auto& S = res.simulation.samples;
+  const double tExec = o.approachTime;
+  // Origin position at execute (interpolated between samples is unnecessary: the execute
+  // is an event, and the approach is straight along +x0).
+  StateVector atExec = StateVector::Zero();
+  for (const auto& e : res.simulation.events)
+    if (e.index == 2) atExec = e.x;
+  if (tExec == 0) atExec = S.front().x;
+  for (const auto& e : res.simulation.events) {
+    if (e.index == 0 && !m.advance) {
+      m.advance = e.x[ix::x0] - atExec[ix::x0];
+      m.transfer = std::abs(e.x[ix::y0] - atExec[ix::y0]);
+      m.timeTo90 = e.t - tExec;
+    }
+    if (e.index == 1 && !m.tacticalDiameter) {
+      m.tacticalDiameter = std::abs(e.x[ix::y0] - atExec[ix::y0]);
+      m.timeTo180 = e.t - tExec;
+    }
+  }
+  if (S.size() < 4) return res;
+  detail::steadyTurnMetrics(S, detail::steadyWindowBegin(S, tExec), model.length(), o.speed, m);
   const double z0 = S.front().x[ix::z0];
   m.depthChange = S.back().x[ix::z0] - z0;
   for (const auto& s : S) {
@@ -277,6 +291,11 @@ class ZigzagController final : public ManeuverController {
 
 ZigzagResult zigzag(const eom::VehicleModel& model, ZigzagPlane plane, double deflection, double switchAngle,
                     int executes, const ManeuverOptions& options) {
+  return detail::zigzag(model, plane, deflection, switchAngle, executes, options, nullptr);
+}
+
+ZigzagResult detail::zigzag(const eom::VehicleModel& model, ZigzagPlane plane, double deflection, double switchAngle,
+                            int executes, const ManeuverOptions& options, const eom::SensitivityOptions* sensitivity) {
   ManeuverOptions o = options;
   if (plane == ZigzagPlane::Vertical) o.depthKeeping.enabled = false;  // the planes are the maneuver
   o.validate(model);
@@ -289,7 +308,7 @@ ZigzagResult zigzag(const eom::VehicleModel& model, ZigzagPlane plane, double de
   ZigzagController ctl(model, o, plane, deflection, switchAngle, executes);
   ZigzagResult res;
   res.simulation = eom::simulate(model, ctl, eom::straightAhead(o.speed), 0.0, o.approachTime + o.duration,
-                                 o.sampleInterval, o.integrator);
+                                 o.sampleInterval, o.integrator, sensitivity);
   if (!res.simulation.status.ok()) res.warnings.push_back(res.simulation.status.message);
   res.lossOfControl = lossOfControl(res.simulation, model.length(), o.envelope);
   if (res.lossOfControl.lost) res.warnings.push_back("loss of control: " + res.lossOfControl.what);

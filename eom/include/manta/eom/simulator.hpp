@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,16 +79,46 @@ struct SimulationStatus {
   bool ok() const { return reason != Reason::IntegratorFailure; }
 };
 
+/// Forward sensitivities of a run with respect to prime coefficients of the set (CVODES,
+/// staggered corrector; issue 17). The sensitivity equations ṡ = (∂f/∂x) s + ∂f/∂c' take ∂f/∂c'
+/// exactly (coefficientDerivative) and (∂f/∂x) s as a forward difference along s (steps of 1e-7
+/// of the states, both truncation and round-off near 1e-7 relative). The horizontal
+/// position's sensitivities are the quadrature of the linearised kinematics over the dense output,
+/// like the position itself. At an event that switches the commands (Action::Continue), the
+/// sensitivities jump by (f⁻ − f⁺) dt_e/dc' (the event time moves with the coefficients).
+struct SensitivityOptions {
+  std::vector<std::string> coefficients;  ///< keys (terms.hpp)
+  /// Include the sensitivities in the local error test. Off by default: the steps the states
+  /// need already give the metrics' derivatives within 0.1 % of central differences of whole
+  /// runs at the default tolerances (tests/maneuvers/sensitivity_test.cpp), at 2/3 of the cost.
+  bool errorControl = false;
+};
+
+using SensitivityMatrix = Eigen::Matrix<double, idx::count, Eigen::Dynamic>;
+
+struct TrajectorySensitivities {
+  std::vector<std::string> coefficients;
+  std::vector<SensitivityMatrix> samples;  ///< ∂x/∂c' at each sample time (columns: coefficients)
+  /// At each event: the total derivative of the event state, dx(t_e)/dc' = ∂x/∂c' + ẋ dt_e/dc'
+  /// (ẋ before the event), and of the event time.
+  std::vector<SensitivityMatrix> events;
+  std::vector<Eigen::RowVectorXd> eventTimes;
+};
+
 struct SimulationResult {
   std::vector<Sample> samples;  ///< at the fixed output interval (and the final time)
   std::vector<EventRecord> events;
   SimulationStatus status;
   IntegratorStats stats;
+  std::optional<TrajectorySensitivities> sensitivities;  ///< when requested
 };
 
 /// Integrates from (t0, x0) to tEnd, sampling every `sampleInterval` seconds.
+/// With `sensitivity`, also the forward sensitivities (the initial state is taken independent
+/// of the coefficients).
 SimulationResult simulate(const VehicleModel& model, Controller& controller, const StateVector& x0, double t0,
-                          double tEnd, double sampleInterval, const IntegratorOptions& options = {});
+                          double tEnd, double sampleInterval, const IntegratorOptions& options = {},
+                          const SensitivityOptions* sensitivity = nullptr);
 
 /// Straight, level flight at speed U [m/s] with actuators at zero: the usual initial state.
 StateVector straightAhead(double U);

@@ -123,6 +123,31 @@ void stateDerivative(const VehicleModel& model, Workspace& ws, const double* x, 
 /// ws.forces holds the breakdown.
 Vector6 externalForces(const VehicleModel& model, Workspace& ws, const double* x, const Commands& cmd);
 
+/// A prime coefficient of the set as a parameter of the equations of motion (forward
+/// sensitivities, simulator.hpp): which term it is and its (rho/2) L^n.
+class CoefficientParameter {
+ public:
+  /// Throws std::invalid_argument for a key that is not a term (terms.hpp). A term the set does
+  /// not give is a parameter at zero.
+  CoefficientParameter(const VehicleModel& model, const std::string& key);
+  const std::string& key() const { return key_; }
+  int termIndex() const { return term_; }
+  double dimensionalFactor() const { return factor_; }
+  bool entersThrust() const { return propulsionXuu_; }
+
+ private:
+  std::string key_;
+  int term_ = -1;
+  double factor_ = 0;
+  bool propulsionXuu_ = false;
+};
+
+/// d(state derivative)/dc' at state x with commands cmd, where xdot = f(x) (stateDerivative):
+/// exact, since the forces are linear in every non-acceleration coefficient and the added
+/// masses enter only through M^-1. Only the six accelerations are nonzero.
+void coefficientDerivative(const VehicleModel& model, const CoefficientParameter& c, const double* x,
+                           const Commands& cmd, const double* xdot, double* dxdot);
+
 /// Non-acceleration rigid-body terms C(ν) of spec §2.1 (Newton–Euler, general origin).
 Vector6 rigidBodyCoriolis(double m, const Eigen::Vector3d& rG, const Eigen::Matrix3d& I_O, const Vector6& nu);
 
