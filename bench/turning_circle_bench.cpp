@@ -7,6 +7,7 @@
 #include "manta/common/units.hpp"
 #include "manta/maneuvers/maneuvers.hpp"
 #include "manta/maneuvers/sensitivity.hpp"
+#include "manta/maneuvers/uncertainty.hpp"
 
 namespace {
 
@@ -86,6 +87,30 @@ void turningCircleSensitivities(benchmark::State& state) {
   state.counters["steps"] = double(steps);
 }
 BENCHMARK(turningCircleSensitivities)->Unit(benchmark::kMillisecond);
+
+// Issue 17: a 1,000-sample Monte Carlo of the 600 s 20° turning circle (and the stability
+// indices) on all cores, at most 15 s wall; the coefficients spread by 5 %.
+void monteCarloTurningCircle(benchmark::State& state) {
+  namespace co = manta::coefficients;
+  co::DistributionOptions d;
+  d.spreads = {co::CoefficientSpread::parse("*=5%", "spread")};
+  const auto dist = co::coefficientDistribution(suboff(), d);
+  manta::maneuvers::UncertaintyOptions o;
+  o.samples = 1000;
+  o.zigzag = state.range(0) != 0;
+  o.maneuver.speed = 3.3439;
+  o.maneuver.duration = 600;
+  double wall = 0;
+  for (auto _ : state) {
+    const auto r = manta::maneuvers::propagateUncertainty(suboff(), dist, o);
+    benchmark::DoNotOptimize(r.statistics.data());
+    wall = r.run.wallTime;
+    state.counters["threads"] = r.run.threads;
+    state.counters["failed"] = double(r.run.failures.size());
+  }
+  state.counters["mc_wall_s"] = wall;
+}
+BENCHMARK(monteCarloTurningCircle)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 BENCHMARK_CAPTURE(turningCircle, bdf_sample_0_5s, manta::eom::IntegrationMethod::BDF, 0.5)
     ->Unit(benchmark::kMillisecond);

@@ -6,7 +6,8 @@ add_library(manta_coefficients
   src/captive_run.cpp
   src/extraction.cpp
   src/database.cpp
-  src/grid_convergence.cpp)
+  src/grid_convergence.cpp
+  src/distribution.cpp)
 target_include_directories(manta_coefficients PUBLIC include)
 # Eigen is public (fit.hpp, captive_run.hpp); Ceres (with SuiteSparse) is an implementation detail
 # of the fits, SQLite of the database.

@@ -1,6 +1,7 @@
 add_library(manta_maneuvers
   src/stability.cpp
   src/sensitivity.cpp
+  src/uncertainty.cpp
   src/maneuvers.cpp
   src/report.cpp)
 target_include_directories(manta_maneuvers PUBLIC include)
