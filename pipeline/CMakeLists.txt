@@ -8,7 +8,8 @@ add_library(manta_pipeline
   src/run.cpp
   src/report.cpp
   src/vehicle_properties.cpp
-  src/uncertainty.cpp)
+  src/uncertainty.cpp
+  src/propagation.cpp)
 target_include_directories(manta_pipeline PUBLIC include)
 target_link_libraries(manta_pipeline PUBLIC manta_cfd manta_maneuvers PRIVATE fmt::fmt nlohmann_json::nlohmann_json
   PkgConfig::TOMLPP)

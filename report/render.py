@@ -95,6 +95,7 @@ class Figures:
             for coll in ax.collections:
                 offsets = coll.get_offsets()
                 points += len(offsets) if offsets is not None else 0
+            points += len(ax.patches)  # bars (histograms, tornado charts)
         if points == 0:
             fail(f"figure {name} has no data")
         entry = {"png": name + ".png", "points": points, "caption": caption}
@@ -514,6 +515,168 @@ def coefficient_section(cset, ref, fits):
     return table(["coefficient", "value", "std. error", "reference", "difference", "source"], rows, left=1)
 
 
+# ---- uncertainty (manta uncertainty) -----------------------------------------------------------
+
+UNC_LABELS = {"tactical_diameter": ("tactical diameter / L", "L"), "advance": ("advance / L", "L"),
+              "transfer": ("transfer / L", "L"), "steady_diameter": ("steady diameter / L", "L"),
+              "Gh": ("G_h", ""), "Gv": ("G_v", ""), "critical_speed": ("critical speed U* [m/s]", ""),
+              "overshoot_1": ("1st overshoot [°]", "deg"), "overshoot_2": ("2nd overshoot [°]", "deg")}
+
+
+def unc_scale(name, L):
+    kind = UNC_LABELS.get(name, (name, ""))[1]
+    return 1.0 / L if kind == "L" else (180.0 / math.pi if kind == "deg" else 1.0)
+
+
+def uncertainty_coefficient_figure(figs, coefs):
+    rows = [c for c in coefs if c["sigma_used"] and c["value"] and float(c["value"]) != 0]
+    if not rows:
+        return None
+    rel = [(c["coefficient"], 200 * float(c["sigma_used"]) / abs(float(c["value"])),
+            "U_num" in c["components"], "user" in c["components"]) for c in rows]
+    rel.sort(key=lambda r: r[1])
+    fig, ax = plt.subplots(figsize=(7.5, max(3.0, 0.22 * len(rel) + 1.2)))
+    colours = ["tab:orange" if u else ("tab:blue" if n else "tab:grey") for _, _, n, u in rel]
+    ax.barh(range(len(rel)), [r[1] for r in rel], color=colours)
+    ax.set_yticks(range(len(rel)))
+    ax.set_yticklabels([r[0] for r in rel], fontsize=7)
+    ax.set_xscale("log")
+    ax.set_xlabel("95 % half-width 2σ / |value| [%]")
+    ax.grid(True, axis="x", which="both", alpha=0.3)
+    from matplotlib.patches import Patch
+    ax.legend(handles=[Patch(color="tab:blue", label="with U_num (three meshes)"),
+                       Patch(color="tab:grey", label="fit σ only"),
+                       Patch(color="tab:orange", label="with a user spread")], fontsize=8, loc="lower right")
+    ax.set_title("Coefficients with their uncertainty (±2σ as a share of the value)")
+    return figs.save(fig, "uncertainty_coefficients",
+                     "Each coefficient's 95 % half-width 2σ relative to its value: the discretisation uncertainty "
+                     "U_num (three meshes) and fit covariance, plus any user-given spread.")
+
+
+def uncertainty_track_figure(figs, tracks, L):
+    by = {}
+    for r in tracks:
+        by.setdefault(r["sample"], []).append((float(r["x0 [m]"]) / L, float(r["y0 [m]"]) / L))
+    nominal = by.pop("nominal", None)
+    if not by or not nominal:
+        return None
+    fig, ax = plt.subplots(figsize=(6.5, 6.5))
+    for k, pts in by.items():
+        ax.plot([p[1] for p in pts], [p[0] for p in pts], color="tab:blue", alpha=0.12, lw=0.7)
+    ax.plot([p[1] for p in nominal], [p[0] for p in nominal], color="black", lw=1.8, label="nominal set")
+    ax.plot([], [], color="tab:blue", alpha=0.5, label=f"{len(by)} Monte Carlo samples")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("y0 / L (transfer)")
+    ax.set_ylabel("x0 / L (advance)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Turning circle: the band of tracks")
+    return figs.save(fig, "uncertainty_tracks", "The turning tracks of the first Monte Carlo samples (blue) around the "
+                     "nominal set's track (black), body origin, approach along +x0.")
+
+
+def uncertainty_histogram_figure(figs, samples, stats, L):
+    names = [s["name"] for s in stats if s["count"] > 1 and s["std"]]
+    if not names:
+        return None
+    cols = 3
+    rows_n = (len(names) + cols - 1) // cols
+    fig, axes = plt.subplots(rows_n, cols, figsize=(10, 2.8 * rows_n), squeeze=False)
+    by = {s["name"]: s for s in stats}
+    header = {k.split(" [")[0]: k for k in samples[0].keys()}
+    for i, name in enumerate(names):
+        ax = axes[i // cols][i % cols]
+        st = by[name]
+        f = unc_scale(name, L)
+        vals = [float(r[header[name]]) * f for r in samples if r[header[name]] != ""]
+        ax.hist(vals, bins=30, color="tab:blue", alpha=0.7, density=True)
+        lo, hi = st["lower_95"] * f, st["upper_95"] * f
+        ax.axvspan(lo, hi, color="tab:blue", alpha=0.08)
+        ax.axvline(st["nominal"] * f, color="black", lw=1.2, label="nominal")
+        if st.get("first_order_std"):
+            sd = st["first_order_std"] * f
+            xs = [st["nominal"] * f + sd * (k / 25.0 - 4) for k in range(201)]
+            ax.plot(xs, [math.exp(-0.5 * ((x - st["nominal"] * f) / sd) ** 2) / (sd * math.sqrt(2 * math.pi))
+                         for x in xs], color="tab:red", lw=1, label="first order")
+        if name in ("Gh", "Gv"):
+            ax.axvline(0, color="tab:red", ls=":", lw=1)
+        ax.set_title(UNC_LABELS.get(name, (name,))[0], fontsize=9)
+        ax.tick_params(labelsize=7)
+        if i == 0:
+            ax.legend(fontsize=7)
+    for j in range(len(names), rows_n * cols):
+        axes[j // cols][j % cols].axis("off")
+    fig.suptitle("Distributions of the metrics and stability indices (shaded: 95 % interval)")
+    return figs.save(fig, "uncertainty_histograms", "Monte Carlo histograms of each metric with the nominal value, "
+                     "the 95 % interval and the first-order normal density from the sensitivities.")
+
+
+def uncertainty_tornado_figure(figs, ranking, L):
+    metrics = [m for m in ("tactical_diameter", "Gh", "Gv", "overshoot_1") if ranking.get(m)]
+    if not metrics:
+        return None
+    fig, axes = plt.subplots(1, len(metrics), figsize=(3.6 * len(metrics), 3.8), squeeze=False)
+    for ax, m in zip(axes[0], metrics):
+        top = [c for c in ranking[m] if c["contribution"] > 0][:8][::-1]
+        f = unc_scale(m, L)
+        vals = [c["derivative"] * c["sigma"] * f for c in top]
+        ax.barh(range(len(top)), [2 * abs(v) for v in vals], left=[-abs(v) for v in vals],
+                color=["tab:red" if v > 0 else "tab:blue" for v in vals])
+        ax.set_yticks(range(len(top)))
+        ax.set_yticklabels([c["coefficient"] for c in top], fontsize=8)
+        ax.axvline(0, color="black", lw=0.8)
+        ax.set_title(UNC_LABELS.get(m, (m,))[0], fontsize=9)
+        ax.set_xlabel("± |∂/∂c'| σ", fontsize=8)
+        ax.tick_params(labelsize=7)
+    fig.suptitle("Which coefficients matter (red: raising the coefficient raises the metric)")
+    return figs.save(fig, "uncertainty_tornado", "Tornado chart: each coefficient's first-order contribution "
+                     "|∂metric/∂c'| σ(c'), largest at the top.")
+
+
+def uncertainty_section(figs, unc, L):
+    res = unc["result"]
+    out = ["<h2>Uncertainty</h2>",
+           f"<p>{res['options']['samples']} Monte Carlo samples (seed {res['options']['seed']}, "
+           f"{res['options']['threads']} threads, {res['wall_time_s']:.2f} s) of the coefficients' joint distribution: "
+           "the fits' covariances, the discretisation uncertainty U_num as an independent term (U_num = 2σ) and any "
+           "user-given spread. The first-order σ is √(g Σ gᵀ) from the sensitivities g at the nominal set. "
+           "U_num measures the solver's discretisation error only, not the error of its physical model.</p>"]
+    rows = []
+    for st in res["statistics"]:
+        f = unc_scale(st["name"], L)
+        g = lambda k: st[k] * f if st.get(k) is not None else None  # noqa: E731
+        rows.append([html.escape(UNC_LABELS.get(st["name"], (st["name"],))[0]), fmt(g("nominal")), fmt(g("mean")),
+                     fmt(g("mean_standard_error"), 2), fmt(g("std"), 3), fmt(g("first_order_std"), 3),
+                     f"[{fmt(g('lower_95'))}, {fmt(g('upper_95'))}]", str(st["count"])])
+    out.append(table(["quantity", "nominal", "MC mean", "MC s.e.", "MC σ", "first-order σ", "95 % interval", "n"],
+                     rows))
+    p = res["probabilities"]
+    out.append(f"<p>P(G_h &lt; 0) = {p['Gh_negative']['p']:.4f} ± {p['Gh_negative']['standard_error']:.4f}, "
+               f"P(G_v &lt; 0) = {p['Gv_negative']['p']:.4f} ± {p['Gv_negative']['standard_error']:.4f} "
+               "(binomial standard errors).</p>")
+    for name in (uncertainty_track_figure(figs, unc["tracks"], L),
+                 uncertainty_histogram_figure(figs, unc["samples"], res["statistics"], L),
+                 uncertainty_tornado_figure(figs, res["ranking"], L),
+                 uncertainty_coefficient_figure(figs, unc["coefficients"])):
+        if name:
+            out.append(figs.img(name))
+    for m in ("tactical_diameter", "Gh"):
+        top = res["ranking"].get(m, [])[:5]
+        if top:
+            out.append(f"<p><b>The five coefficients that matter most for {html.escape(UNC_LABELS[m][0])}</b>:</p>")
+            out.append(table(["coefficient", "∂/∂c'", "σ(c')", "|∂/∂c'| σ", "share of variance"],
+                             [[html.escape(c["coefficient"]), fmt(c["derivative"]), fmt(c["sigma"], 3),
+                               fmt(c["contribution"] * unc_scale(m, L), 3), f"{100 * c['variance_share']:.1f} %"]
+                              for c in top]))
+    rows = [[html.escape(c["coefficient"]), fmt(float(c["value"])), fmt(float(c["fit_stderr"]), 2) if c["fit_stderr"]
+             else "–", fmt(float(c["u_num"]), 2) if c["u_num"] else "–",
+             fmt(float(c["sigma_used"]), 2) if c["sigma_used"] else "–", html.escape(c["components"])]
+            for c in unc["coefficients"] if c["sigma_used"]]
+    out.append("<p><b>Coefficients with their uncertainty</b> (prime units):</p>")
+    out.append(table(["coefficient", "value", "fit σ", "U_num", "σ used", "made of"], rows))
+    return "\n".join(out)
+
+
 def main():
     if len(sys.argv) != 2:
         fail("usage: render.py DIR (with DIR/report.json from manta report)")
@@ -539,6 +702,11 @@ def main():
         zig = {"label": z["label"], "rows": read_csv(path(z["dir"]) + "/zigzag.csv"),
                "metrics": read_json(path(z["dir"]) + "/zigzag.json")["metrics"]}
     fits = read_json(path(rep["fits"]))["coefficients"] if rep.get("fits") else []
+    unc = None
+    if rep.get("uncertainty"):
+        u = rep["uncertainty"]
+        unc = {"result": read_json(path(u["json"])), "samples": read_csv(path(u["samples"])),
+               "tracks": read_csv(path(u["tracks"])), "coefficients": read_csv(path(u["coefficients"]))}
     captive = read_csv(path(rep["captive"])) if rep.get("captive") else []
 
     v = cset["vehicle"]
@@ -589,6 +757,8 @@ def main():
     if zig:
         out.append("<h2>Zig-zag</h2>")
         out.append(figs.img(zigzag_figure(figs, zig)))
+    if unc:
+        out.append(uncertainty_section(figs, unc, L))
     out.append("<h2>Coefficients</h2>")
     if ref:
         out.append(f"<p>Reference: {html.escape(rep['reference_set'])}, moved to this set's length and origin. "

@@ -126,11 +126,16 @@ constexpr Output kTurnOutputs[] = {
 constexpr Output kStabilityOutputs[] = {{"Gh", "-"}, {"Gv", "-"}, {"critical_speed", "m/s"}};
 constexpr Output kZigzagOutputs[] = {{"overshoot_1", "rad"}, {"overshoot_2", "rad"}};
 
+// The track of the first one and a quarter circles (a band of later circles would only repeat
+// the steady diameter), a point every `interval` seconds.
 std::vector<std::array<double, 2>> trackOf(const eom::SimulationResult& sim, double interval) {
   std::vector<std::array<double, 2>> t;
   double next = 0;
-  for (const auto& s : sim.samples)
+  const double psi0 = sim.samples.empty() ? 0.0 : sim.samples.front().x[ix::psi];
+  for (const auto& s : sim.samples) {
     if (s.t >= next - 1e-9) t.push_back({s.x[ix::x0], s.x[ix::y0]}), next = s.t + interval;
+    if (std::abs(s.x[ix::psi] - psi0) > 2.5 * M_PI) break;
+  }
   return t;
 }
 
@@ -358,6 +363,10 @@ std::string uncertaintyTable(const UncertaintyResult& r) {
   t += fmt::format("  {:<18} {:>12} {:>12} {:>11} {:>11} {:>25} {:>11}\n", "quantity", "nominal", "MC mean", "MC std",
                    "1st-order", "95 % interval", "n");
   for (const auto& s : r.statistics) {
+    if (s.count == 0 && !std::isfinite(s.nominal)) {
+      t += fmt::format("  {:<18} not defined for the nominal set or any sample\n", s.name);
+      continue;
+    }
     const bool angle = s.unit == "rad";
     const double f = angle ? kDegPerRad : 1.0;
     const std::string unit = angle ? "deg" : s.unit;
@@ -376,7 +385,7 @@ std::string uncertaintyTable(const UncertaintyResult& r) {
     for (std::size_t k = 0; k < std::min<std::size_t>(5, list.size()); ++k) {
       const auto& c = list[k];
       t += fmt::format("    {}. {:<8} d/dc' = {:+.4g}  sigma = {:.3g}  -> {:.4g} ({:.1f} % of the variance)\n", k + 1,
-                       c.coefficient, c.derivative, c.sigma, c.contribution, 100 * c.varianceShare);
+                       c.coefficient, c.derivative + 0.0, c.sigma, c.contribution, 100 * c.varianceShare);
     }
   }
   return t;

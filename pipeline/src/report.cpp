@@ -9,6 +9,7 @@
 
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/conversions.hpp"
+#include "manta/common/input_error.hpp"
 #include "manta/common/process.hpp"
 #include "manta/common/units.hpp"
 #include "manta/pipeline/maneuver_case.hpp"
@@ -129,6 +130,21 @@ ReportSummary makeReport(const ReportOptions& o) {
   z.switchDeg = 20;
   ok = runCase(z, messages) && ok;
   manifest["zigzag"] = {{"label", "20°/20° zig-zag"}, {"dir", fs::absolute(z.outDir).string()}};
+  if (!o.uncertainty.empty()) {
+    nlohmann::json u;
+    const std::pair<const char*, const char*> files[] = {{"json", "propagation.json"},
+                                                         {"samples", "propagation_samples.csv"},
+                                                         {"ranking", "propagation_ranking.csv"},
+                                                         {"tracks", "propagation_tracks.csv"},
+                                                         {"coefficients", "propagation_coefficients.csv"}};
+    for (const auto& [key, name] : files) {
+      const fs::path f = o.uncertainty / name;
+      if (!fs::exists(f))
+        throw InputError(o.uncertainty.string(), name, "missing: not a `manta uncertainty` output folder");
+      u[key] = fs::absolute(f).string();
+    }
+    manifest["uncertainty"] = u;
+  }
   summary.maneuversOk = ok;
   if (!ok) return summary;
   summary.manifest = out / "report.json";

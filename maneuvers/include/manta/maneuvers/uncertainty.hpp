@@ -64,7 +64,7 @@ struct UncertaintyOptions {
   double zigzagDeflection = 0.3490658503988659, zigzagSwitch = 0.3490658503988659;  ///< [rad]
   ManeuverOptions maneuver;                                                         ///< speed, duration, integrator
   int tracks = 200;            ///< sample turning tracks kept for the envelope
-  double trackInterval = 5.0;  ///< [s] between kept track points
+  double trackInterval = 0.5;  ///< [s] between kept track points (the first 1¼ circles)
   void validate() const;
 };
 

@@ -29,6 +29,8 @@ struct ReportOptions {
   std::filesystem::path renderer, python;
   bool render = true;  ///< false: write the data and report.json only
   bool svg = false;    ///< also write every figure as SVG (figures/<name>.svg) beside its PNG
+  /// A `manta uncertainty` output folder to draw (coefficients ± U, track band, distributions, tornado).
+  std::filesystem::path uncertainty;
   MessageHandler messages;
   void validate() const;
 };
