@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "manta/coefficients/database.hpp"
 #include "manta/pipeline/campaign.hpp"
+#include "manta/pipeline/uncertainty.hpp"
 
 namespace manta::app {
 
@@ -77,6 +78,45 @@ void addDatabaseCommand(CLI::App& app, Commands& commands) {
              throw manta::InputError(a->file, "campaigns", fmt::format("no campaign {}", a->campaign));
            return 0;
          }});
+  }
+  {
+    struct Args {
+      std::string file, out;
+      std::vector<std::int64_t> campaigns;
+      double length = 0;
+    };
+    auto a = std::make_shared<Args>();
+    auto* gs = db->add_subcommand(
+        "grid-study",
+        "discretisation uncertainty from three stored campaigns of one vehicle on systematically refined grids "
+        "(OpenFOAM's fine, medium and coarse presets, or three panel meshes): observed order, Richardson "
+        "extrapolation and U_num of every common run's loads and every coefficient");
+    gs->add_option("DB", a->file, "coefficient database")->required()->check(CLI::ExistingFile);
+    gs->add_option("--campaigns", a->campaigns, "the three campaign ids, finest first (manta db check lists them)")
+        ->required()
+        ->expected(3)
+        ->delimiter(',');
+    gs->add_option("--length", a->length, "reference length [m] to fit a campaign's runs that has no stored fit")
+        ->check(Positive);
+    gs->add_option("--out", a->out, "write the study as JSON (manta.discretisation_study)");
+    commands.push_back({gs, [a] {
+                          co::Database d(a->file);
+                          const auto s = pipeline::storedGridStudy(
+                              d, {a->campaigns[0], a->campaigns[1], a->campaigns[2]}, a->length, {});
+                          std::cout << pipeline::discretisationStudyTable(s, d.latestFit(a->campaigns[0]));
+                          int flagged = 0;
+                          for (const auto& r : s.runs)
+                            for (const auto& g : r.prime) flagged += g.flagged;
+                          std::cout << fmt::format(
+                              "{} common runs; {} of their {} loads flagged (oscillatory, "
+                              "divergent or an implausible order)\n",
+                              s.runs.size(), flagged, 6 * s.runs.size());
+                          if (!a->out.empty()) {
+                            manta::writeFileAtomic(a->out, pipeline::discretisationStudyJson(s));
+                            std::cout << "wrote " << a->out << "\n";
+                          }
+                          return 0;
+                        }});
   }
 }
 

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "manta/common/input_error.hpp"
+
 namespace manta::pipeline {
 
 namespace co = manta::coefficients;
@@ -86,10 +88,86 @@ DiscretisationStudy discretisationStudy(const std::array<std::vector<cfd::Captiv
   return s;
 }
 
+DiscretisationStudy storedGridStudy(const co::Database& db, const std::array<std::int64_t, 3>& campaigns, double length,
+                                    const DiscretisationStudyOptions& o) {
+  o.validate();
+  const std::string file = db.file().string();
+  const auto summary = db.summary();
+  std::array<const co::Database::CampaignSummary*, 3> info{};
+  for (int m = 0; m < 3; ++m) {
+    for (const auto& c : summary.campaigns)
+      if (c.id == campaigns[std::size_t(m)]) info[std::size_t(m)] = &c;
+    if (!info[std::size_t(m)])
+      throw InputError(file, "campaigns", fmt::format("no campaign {}", campaigns[std::size_t(m)]));
+  }
+  if (info[0]->solver != info[1]->solver || info[0]->solver != info[2]->solver)
+    throw InputError(file, "campaigns", "the three campaigns come from different solvers");
+  DiscretisationStudy s;
+  s.dimension = info[0]->solver == "openfoam" ? 3 : 2;
+  s.sizeName = s.dimension == 3 ? "cells" : "panels";
+  const double D = s.dimension;
+  std::array<std::vector<cfd::CaptiveRun>, 3> runs;
+  for (int m = 0; m < 3; ++m) runs[std::size_t(m)] = db.runs(campaigns[std::size_t(m)]);
+  // The conditions of the finest campaign that the other two ran as well.
+  std::array<double, 3> sizeSum{};
+  for (const auto& fine : runs[0]) {
+    const cfd::CaptiveRun* match[3] = {&fine, nullptr, nullptr};
+    for (int m = 1; m < 3; ++m)
+      for (const auto& r : runs[std::size_t(m)])
+        if (sameCondition(r.condition, fine.condition)) match[m] = &r;
+    if (!match[1] || !match[2]) continue;
+    LoadUncertainty l;
+    l.condition = fine.condition;
+    for (int m = 0; m < 3; ++m)
+      l.panels[std::size_t(m)] = match[m]->panels, sizeSum[std::size_t(m)] += match[m]->panels;
+    if (!(l.panels[0] > l.panels[1] && l.panels[1] > l.panels[2] && l.panels[2] > 0))
+      throw InputError(file, "runs",
+                       fmt::format("{} {}: the grids do not refine from campaign {} to {} ({} / {} / {} {})",
+                                   co::toString(fine.condition.test), fine.condition.speed, campaigns[2], campaigns[0],
+                                   l.panels[0], l.panels[1], l.panels[2], s.sizeName));
+    const double r21 = std::pow(l.panels[0] / l.panels[1], 1 / D), r32 = std::pow(l.panels[1] / l.panels[2], 1 / D);
+    for (int k = 0; k < 6; ++k)
+      l.prime[std::size_t(k)] =
+          co::gridConvergence(match[0]->prime[k], match[1]->prime[k], match[2]->prime[k], r21, r32, o.gci);
+    s.runs.push_back(l);
+  }
+  if (s.runs.empty()) throw InputError(file, "runs", "the three campaigns have no condition in common");
+  const double n = double(s.runs.size());
+  for (int m = 0; m < 3; ++m) s.panels[std::size_t(m)] = int(std::lround(sizeSum[std::size_t(m)] / n));
+  s.r21 = std::pow(sizeSum[0] / sizeSum[1], 1 / D);  // the mean grid sizes, unrounded
+  s.r32 = std::pow(sizeSum[1] / sizeSum[2], 1 / D);
+  std::array<std::map<std::string, double>, 3> value;
+  for (int m = 0; m < 3; ++m) {
+    auto fit = db.latestFit(campaigns[std::size_t(m)]);
+    if (fit.empty()) {
+      if (!(length > 0))
+        throw InputError(file, "fits",
+                         fmt::format("campaign {} has no stored fit: give the reference length to fit its runs",
+                                     campaigns[std::size_t(m)]));
+      co::CaptiveTable t;
+      t.source = fmt::format("{} campaign {}", file, campaigns[std::size_t(m)]);
+      t.runs = runs[std::size_t(m)];
+      co::ExtractionOptions eo;
+      eo.length = length;
+      fit = co::extractCoefficients(t, eo);
+    }
+    for (const auto& c : fit) value[std::size_t(m)][c.name] = c.value;
+  }
+  for (const auto& [name, fine] : value[0]) {
+    if (!value[1].count(name) || !value[2].count(name)) continue;
+    CoefficientUncertainty c;
+    c.name = name;
+    c.values = {fine, value[1].at(name), value[2].at(name)};
+    c.study = co::gridConvergence(c.values[0], c.values[1], c.values[2], s.r21, s.r32, o.gci);
+    s.coefficients.push_back(c);
+  }
+  return s;
+}
+
 std::string DiscretisationStudy::method(const CoefficientUncertainty& c) const {
   const auto& g = c.study;
-  return fmt::format("three-mesh study ({} / {} / {} panels, r21 = {:.3f}, r32 = {:.3f}): {}{}{}", panels[0], panels[1],
-                     panels[2], r21, r32, co::toString(g.convergence),
+  return fmt::format("three-mesh study ({} / {} / {} {}, r21 = {:.3f}, r32 = {:.3f}): {}{}{}", panels[0], panels[1],
+                     panels[2], sizeName, r21, r32, co::toString(g.convergence),
                      g.convergence == co::Convergence::Monotone
                          ? fmt::format(", p = {:.2f}, F_s = {}", g.observedOrder, g.safetyFactor)
                          : std::string(),
@@ -137,6 +215,8 @@ std::string discretisationStudyJson(const DiscretisationStudy& s) {
       {"format", "manta.discretisation_study"},
       {"version", 1},
       {"panels_fine_medium_coarse", s.panels},
+      {"grid_size", s.sizeName},
+      {"dimension", s.dimension},
       {"r21", s.r21},
       {"r32", s.r32},
       {"estimator", "Roache (1998) GCI, Celik et al. (2008) procedure; ITTC 7.5-03-01-01 convergence conditions"},
@@ -148,8 +228,8 @@ std::string discretisationStudyJson(const DiscretisationStudy& s) {
 std::string discretisationStudyTable(const DiscretisationStudy& s, const std::vector<co::FittedCoefficient>& fineFits) {
   std::map<std::string, double> sigma;
   for (const auto& c : fineFits) sigma[c.name] = c.standardError;
-  std::string t = fmt::format("discretisation uncertainty: {} / {} / {} panels, r21 = {:.3f}, r32 = {:.3f}\n",
-                              s.panels[0], s.panels[1], s.panels[2], s.r21, s.r32);
+  std::string t = fmt::format("discretisation uncertainty: {} / {} / {} {}, r21 = {:.3f}, r32 = {:.3f}\n", s.panels[0],
+                              s.panels[1], s.panels[2], s.sizeName, s.r21, s.r32);
   t += fmt::format("{:>10} {:>12} {:>10} {:>10} {:>8} {:>12} {:>6}  {}\n", "coef", "value", "fit σ", "U_num", "U/|v|",
                    "extrapolated", "p", "convergence");
   for (const auto& c : s.coefficients) {

@@ -76,8 +76,8 @@ TEST(Database, FitsKeepTheirCoefficientsAndProvenance) {
   db.insertRun(c, run(CaptiveTest::Drift, 0.1, 0.007));
   EXPECT_TRUE(db.latestFit(c).empty());
   std::vector<FittedCoefficient> fit = {
-      {"Yv", -0.0305, 4.9e-5, 0.99999, 15, -0.24, 0.24, "Y' = Yv v' + Yv|v| v'|v'|", {}},
-      {"Nv", -0.0149, 2.4e-5, 0.99998, 15, -0.24, 0.24, "N' = ...", {}}};
+      {"Yv", -0.0305, 4.9e-5, 0.99999, 15, -0.24, 0.24, "Y' = Yv v' + Yv|v| v'|v'|", {}, {}, {}},
+      {"Nv", -0.0149, 2.4e-5, 0.99998, 15, -0.24, 0.24, "N' = ...", {}, {}, {}}};
   db.insertFit(c, fit, "seed rules, squared loss");
   fit[0].value = -0.031;
   db.insertFit(c, fit, "second fit");
@@ -93,11 +93,11 @@ TEST(Database, FitsKeepCovarianceAndDiscretisationUncertainty) {
   const std::string f = freshFile("fits_cov.db");
   Database db(f);
   const auto c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
-  FittedCoefficient yv{"Yv", -0.0305, 4.9e-5, 0.99999, 15, -0.24, 0.24, "Y' = Yv v' + Yv|v| v'|v'|", {}};
+  FittedCoefficient yv{"Yv", -0.0305, 4.9e-5, 0.99999, 15, -0.24, 0.24, "Y' = Yv v' + Yv|v| v'|v'|", {}, {}, {}};
   yv.covariance = {{"Yv", 4.9e-5 * 4.9e-5}, {"Yv|v|", -1.3e-9 / 3}};
   yv.uNum = 2.5e-4;
   yv.uNumMethod = "GCI monotone p = 2.00, F_s = 1.25";
-  FittedCoefficient nv{"Nv", -0.0149, 2.4e-5, 0.99998, 15, -0.24, 0.24, "N' = ...", {}};
+  FittedCoefficient nv{"Nv", -0.0149, 2.4e-5, 0.99998, 15, -0.24, 0.24, "N' = ...", {}, {}, {}};
   db.insertFit(c, {yv, nv}, "with U_num");
   const auto got = db.latestFit(c);
   ASSERT_EQ(got.size(), 2u);
@@ -116,7 +116,7 @@ TEST(Database, AVersionTwoDatabaseIsUpgraded) {
   {
     Database db(f);
     c = db.campaign("SUBOFF", fingerprint("g"), "panel", "s");
-    db.insertFit(c, {{"Yv", -0.03, 1e-5, 1, 5, -0.1, 0.1, "Y' = ...", {}}}, "old fit");
+    db.insertFit(c, {{"Yv", -0.03, 1e-5, 1, 5, -0.1, 0.1, "Y' = ...", {}, {}, {}}}, "old fit");
   }
   editWithSqlite(f,
                  "ALTER TABLE fitted DROP COLUMN covariance; ALTER TABLE fitted DROP COLUMN u_num; ALTER TABLE "
@@ -127,7 +127,7 @@ TEST(Database, AVersionTwoDatabaseIsUpgraded) {
   EXPECT_DOUBLE_EQ(got[0].value, -0.03);
   EXPECT_FALSE(got[0].uNum.has_value());
   // and a new fit with a covariance goes into the upgraded table
-  db.insertFit(c, {{"Nv", -0.01, 1e-5, 1, 5, -0.1, 0.1, "N' = ...", {{"Nv", 1e-10}}}}, "new fit");
+  db.insertFit(c, {{"Nv", -0.01, 1e-5, 1, 5, -0.1, 0.1, "N' = ...", {{"Nv", 1e-10}}, {}, {}}}, "new fit");
   EXPECT_DOUBLE_EQ(db.latestFit(c)[0].covariance.at("Nv"), 1e-10);
 }
 

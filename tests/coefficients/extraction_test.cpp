@@ -168,9 +168,9 @@ TEST(Extraction, AssembledSetTakesTheFitsAndKeepsTheRest) {
   const CoefficientSet base =
       readCoefficientSet(std::string(MANTA_SOURCE_DIR) + "/data/vehicles/suboff_roddy1990.json");
   ASSERT_FALSE(base.strips.empty());
-  const std::vector<FittedCoefficient> fitted = {{"Yv", -0.0306, 5e-5, 1, 15, -0.24, 0.24, "Y' = ...", {}},
-                                                 {"Yv|v|", -0.084, 2e-4, 1, 15, -0.24, 0.24, "Y' = ...", {}},
-                                                 {"Ydr|dr|", 0.002, 1e-4, 1, 5, -0.17, 0.17, "Y' = ...", {}}};
+  const std::vector<FittedCoefficient> fitted = {{"Yv", -0.0306, 5e-5, 1, 15, -0.24, 0.24, "Y' = ...", {}, {}, {}},
+                                                 {"Yv|v|", -0.084, 2e-4, 1, 15, -0.24, 0.24, "Y' = ...", {}, {}, {}},
+                                                 {"Ydr|dr|", 0.002, 1e-4, 1, 5, -0.17, 0.17, "Y' = ...", {}, {}, {}}};
   Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
   A(0, 0) = 0.0007;
   A(1, 1) = 0.0183;

@@ -11,6 +11,7 @@
 
 #include "manta/cfd/captive.hpp"
 #include "manta/cfd/mesh.hpp"
+#include "manta/coefficients/database.hpp"
 #include "manta/coefficients/extraction.hpp"
 #include "manta/coefficients/grid_convergence.hpp"
 
@@ -51,8 +52,10 @@ struct CoefficientUncertainty {
 };
 
 struct DiscretisationStudy {
-  std::array<int, 3> panels{};  ///< fine, medium, coarse
-  double r21 = 0, r32 = 0;      ///< panel-size ratios (N_fine/N_medium)^½, (N_medium/N_coarse)^½
+  std::array<int, 3> panels{};  ///< fine, medium, coarse (panels, or cells of a volume grid)
+  int dimension = 2;            ///< of the grids: 2 surface panels, 3 volume cells
+  std::string sizeName = "panels";
+  double r21 = 0, r32 = 0;  ///< panel-size ratios (N_fine/N_medium)^½, (N_medium/N_coarse)^½
   std::vector<LoadUncertainty> runs;
   std::vector<CoefficientUncertainty> coefficients;
   /// One line for a set's u_num_method.
@@ -67,6 +70,17 @@ DiscretisationStudy discretisationStudy(const std::array<std::vector<cfd::Captiv
                                         const std::array<std::vector<coefficients::FittedCoefficient>, 3>& fitted,
                                         const std::array<Eigen::Matrix<double, 6, 6>, 3>& addedMass,
                                         const std::array<int, 3>& panels, const DiscretisationStudyOptions& options);
+
+/// The same study from three campaigns stored in a database, finest first: any solver (OpenFOAM's
+/// coarse, medium and fine presets, three panel meshes), computed where the runs exist. The
+/// conditions run in all three are studied, each load on the grid sizes of its own runs (an
+/// OpenFOAM deflection has a grid of its own), h ∝ N^(-1/D) with D = 3 for the volume grids of
+/// OpenFOAM and 2 for surface panels. The coefficients are each campaign's latest stored fit, or,
+/// where a campaign has none, the seed's extraction of its runs on reference length `length`
+/// (0: required fits). Throws InputError naming the database for a campaign that does not exist,
+/// solvers that differ, or grids that do not refine.
+DiscretisationStudy storedGridStudy(const coefficients::Database& db, const std::array<std::int64_t, 3>& campaigns,
+                                    double length, const DiscretisationStudyOptions& options);
 
 /// The study as JSON (meshes, ratios, every run's loads and every coefficient with its three
 /// values, convergence, order, extrapolated value and U_num).
