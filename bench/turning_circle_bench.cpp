@@ -77,14 +77,16 @@ void turningCircleSensitivities(benchmark::State& state) {
   o.duration = 600;
   const std::vector<std::string> keys = {"Yv",    "Yr",    "Nv", "Nr", "Ydr", "Ndr",
                                          "Yvdot", "Nrdot", "Zw", "Mw", "Zq",  "Mq"};
-  long steps = 0;
+  long steps = 0, rhs = 0;
   for (auto _ : state) {
     manta::maneuvers::TurningCircleResult r;
     auto s = manta::maneuvers::turningCircleSensitivities(model, 20 * manta::kRadPerDeg, o, keys, &r);
     benchmark::DoNotOptimize(s.derivative.data());
     steps = r.simulation.stats.steps;
+    rhs = r.simulation.stats.rhsEvaluations;
   }
   state.counters["steps"] = double(steps);
+  state.counters["rhs_evals"] = double(rhs);
 }
 BENCHMARK(turningCircleSensitivities)->Unit(benchmark::kMillisecond);
 

@@ -467,7 +467,10 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
     s.x = x;
     s.cmd = controller.commands(t, s.x.data());
     result.samples.push_back(s);
-    if (Ns > 0) result.sensitivities->samples.push_back(S ? *S : sensitivitiesAt(t));
+    if (Ns > 0)
+      result.sensitivities->samples.push_back(t < sensitivity->samplesFrom ? SensitivityMatrix(idx::count, 0)
+                                              : S                          ? *S
+                                                                           : sensitivitiesAt(t));
   };
   if (Ns > 0) {
     const SensitivityMatrix zero = SensitivityMatrix::Zero(idx::count, Ns);
@@ -516,6 +519,7 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
   // from its polynomial, and the position quadrature follows the steps.
   const long nSamples = static_cast<long>(std::ceil((tEnd - t0) / sampleInterval - 1e-9));
   result.samples.reserve(static_cast<std::size_t>(nSamples) + 2);
+  if (Ns > 0) result.sensitivities->samples.reserve(static_cast<std::size_t>(nSamples) + 2);
   auto sampleTime = [&](long k) { return std::min(tEnd, t0 + static_cast<double>(k) * sampleInterval); };
   auto nearly = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)); };
   // The samples due before t (and at t when `atT`), interpolated from the last step.

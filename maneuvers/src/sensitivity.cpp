@@ -64,6 +64,8 @@ MetricSensitivities turningCircleSensitivities(const eom::VehicleModel& model, d
                                                const std::vector<std::string>& coefficients, TurningCircleResult* out) {
   eom::SensitivityOptions so;
   so.coefficients = coefficients;
+  // The steady window lies in the last quarter of the run (detail::steadyWindowBegin).
+  so.samplesFrom = o.approachTime + 0.75 * o.duration - 1e-9;
   TurningCircleResult r = detail::turningCircle(model, rudder, o, coefficients.empty() ? nullptr : &so);
   requireSensitivities(r.simulation, "turning circle");
   const auto& sim = r.simulation;
@@ -109,6 +111,8 @@ MetricSensitivities turningCircleSensitivities(const eom::VehicleModel& model, d
       return std::array<double, 5>{t.steadyDiameter, t.steadyYawRate, t.driftAngle, t.speedRatio, t.steadyHeel};
     };
     const auto base = steady(window);
+    for (std::size_t i = begin; i < samples.size(); ++i)
+      if (sens.samples[i].cols() != ns) throw std::logic_error("turning circle: a steady sample has no sensitivities");
     Eigen::Matrix<double, 5, Eigen::Dynamic> d(5, ns);
     for (Eigen::Index j = 0; j < ns; ++j) {
       double worst = 0;
@@ -141,6 +145,7 @@ MetricSensitivities zigzagSensitivities(const eom::VehicleModel& model, ZigzagPl
                                         const std::vector<std::string>& coefficients, ZigzagResult* out) {
   eom::SensitivityOptions so;
   so.coefficients = coefficients;
+  so.samplesFrom = std::numeric_limits<double>::infinity();  // the metrics are read at events
   ZigzagResult r =
       detail::zigzag(model, plane, deflection, switchAngle, executes, o, coefficients.empty() ? nullptr : &so);
   requireSensitivities(r.simulation, "zig-zag");

@@ -5,6 +5,7 @@
 // text when it failed, and the integrator statistics.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -92,13 +93,18 @@ struct SensitivityOptions {
   /// need already give the metrics' derivatives within 0.1 % of central differences of whole
   /// runs at the default tolerances (tests/maneuvers/sensitivity_test.cpp), at 2/3 of the cost.
   bool errorControl = false;
+  /// The samples before this time [s] get no sensitivities (an empty matrix): a metric read
+  /// from the end of a run (a steady turn) needs only the last ones, and a long run's thousands of
+  /// matrices cost more than the sensitivities themselves.
+  double samplesFrom = -std::numeric_limits<double>::infinity();
 };
 
 using SensitivityMatrix = Eigen::Matrix<double, idx::count, Eigen::Dynamic>;
 
 struct TrajectorySensitivities {
   std::vector<std::string> coefficients;
-  std::vector<SensitivityMatrix> samples;  ///< ∂x/∂c' at each sample time (columns: coefficients)
+  /// ∂x/∂c' at each sample time (columns: coefficients); empty before SensitivityOptions::samplesFrom.
+  std::vector<SensitivityMatrix> samples;
   /// At each event: the total derivative of the event state, dx(t_e)/dc' = ∂x/∂c' + ẋ dt_e/dc'
   /// (ẋ before the event), and of the event time.
   std::vector<SensitivityMatrix> events;
