@@ -661,7 +661,7 @@ def uncertainty_section(figs, unc, L):
         if name:
             out.append(figs.img(name))
     for m in ("tactical_diameter", "Gh"):
-        top = res["ranking"].get(m, [])[:5]
+        top = [c for c in res["ranking"].get(m, []) if c["contribution"] > 0][:5]
         if top:
             out.append(f"<p><b>The five coefficients that matter most for {html.escape(UNC_LABELS[m][0])}</b>:</p>")
             out.append(table(["coefficient", "∂/∂c'", "σ(c')", "|∂/∂c'| σ", "share of variance"],

@@ -384,6 +384,7 @@ std::string uncertaintyTable(const UncertaintyResult& r) {
     t += fmt::format("  which coefficients matter for {} (|d/dc'| x sigma, largest first):\n", list.front().metric);
     for (std::size_t k = 0; k < std::min<std::size_t>(5, list.size()); ++k) {
       const auto& c = list[k];
+      if (c.contribution == 0) break;  // the rest do not enter this metric
       t += fmt::format("    {}. {:<8} d/dc' = {:+.4g}  sigma = {:.3g}  -> {:.4g} ({:.1f} % of the variance)\n", k + 1,
                        c.coefficient, c.derivative + 0.0, c.sigma, c.contribution, 100 * c.varianceShare);
     }
