@@ -44,6 +44,21 @@ bool sameCondition(const co::CaptiveCondition& a, const co::CaptiveCondition& b)
          a.bowPlanes == b.bowPlanes;
 }
 
+// The study of every coefficient that the three meshes all have (values by name, finest first).
+std::vector<CoefficientUncertainty> coefficientStudies(const std::array<std::map<std::string, double>, 3>& value,
+                                                       double r21, double r32, const co::GridConvergenceOptions& gci) {
+  std::vector<CoefficientUncertainty> out;
+  for (const auto& [name, fine] : value[0]) {
+    if (!value[1].count(name) || !value[2].count(name)) continue;
+    CoefficientUncertainty c;
+    c.name = name;
+    c.values = {fine, value[1].at(name), value[2].at(name)};
+    c.study = co::gridConvergence(c.values[0], c.values[1], c.values[2], r21, r32, gci);
+    out.push_back(c);
+  }
+  return out;
+}
+
 }  // namespace
 
 DiscretisationStudy discretisationStudy(const std::array<std::vector<cfd::CaptiveRun>, 3>& runs,
@@ -77,14 +92,7 @@ DiscretisationStudy discretisationStudy(const std::array<std::vector<cfd::Captiv
     for (const auto& c : fitted[m]) value[m][c.name] = c.value;
     for (const auto& [key, i, j] : co::kAddedMassTerms) value[m][key] = -addedMass[m](i, j);
   }
-  for (const auto& [name, fine] : value[0]) {
-    if (!value[1].count(name) || !value[2].count(name)) continue;
-    CoefficientUncertainty c;
-    c.name = name;
-    c.values = {fine, value[1].at(name), value[2].at(name)};
-    c.study = co::gridConvergence(c.values[0], c.values[1], c.values[2], s.r21, s.r32, o.gci);
-    s.coefficients.push_back(c);
-  }
+  s.coefficients = coefficientStudies(value, s.r21, s.r32, o.gci);
   return s;
 }
 
@@ -153,14 +161,7 @@ DiscretisationStudy storedGridStudy(const co::Database& db, const std::array<std
     }
     for (const auto& c : fit) value[std::size_t(m)][c.name] = c.value;
   }
-  for (const auto& [name, fine] : value[0]) {
-    if (!value[1].count(name) || !value[2].count(name)) continue;
-    CoefficientUncertainty c;
-    c.name = name;
-    c.values = {fine, value[1].at(name), value[2].at(name)};
-    c.study = co::gridConvergence(c.values[0], c.values[1], c.values[2], s.r21, s.r32, o.gci);
-    s.coefficients.push_back(c);
-  }
+  s.coefficients = coefficientStudies(value, s.r21, s.r32, o.gci);
   return s;
 }
 
