@@ -20,6 +20,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "manta/coefficients/coefficient_set.hpp"
 #include "manta/common/files.hpp"
@@ -147,7 +148,9 @@ const char* kConstraintTypes = "    #includeEtc \"caseDicts/setConstraintTypes\"
 
 // ---- dictionaries shared by the vehicle cases and the rotating-frame check --------------------
 
-std::string blockMeshDict(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3i& n) {
+// `mirrorPlane`: the face y = lo.y is a symmetry plane (the half mesh that mirrorMesh completes).
+std::string blockMeshDict(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3i& n,
+                          bool mirrorPlane = false) {
   std::string s = header("dictionary", "blockMeshDict", "system");
   s += "scale 1;\n\nvertices\n(\n";
   for (int k = 0; k < 2; ++k)
@@ -158,8 +161,10 @@ std::string blockMeshDict(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, 
       }
   s += fmt::format(");\n\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) ({} {} {}) simpleGrading (1 1 1)\n);\n\n", n.x(), n.y(),
                    n.z());
-  s += "edges ();\n\nboundary\n(\n    farfield\n    {\n        type patch;\n        faces\n        (\n"
-       "            (0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2) (0 3 2 1) (4 5 6 7)\n        );\n    }\n);\n";
+  s += "edges ();\n\nboundary\n(\n    farfield\n    {\n        type patch;\n        faces\n        (\n";
+  s += mirrorPlane ? "            (0 4 7 3) (1 2 6 5) (3 7 6 2) (0 3 2 1) (4 5 6 7)\n        );\n    }\n"
+                     "    mirrorPlane\n    {\n        type symmetryPlane;\n        faces ((0 1 5 4));\n    }\n);\n"
+                   : "            (0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2) (0 3 2 1) (4 5 6 7)\n        );\n    }\n);\n";
   return s;
 }
 
@@ -648,6 +653,93 @@ std::vector<Eigen::Vector3d> readFoamVectorField(const fs::path& file) {
 
 // ---- the rotating-frame check ----------------------------------------------------------------
 
+namespace {
+
+// Points binned on a grid of cell `h`: the mirror image of a point is looked for among the 27
+// cells around it.
+struct PointGrid {
+  double h;
+  std::unordered_map<std::uint64_t, std::vector<int>> bins;
+  const std::vector<Eigen::Vector3d>& pts;
+  PointGrid(const std::vector<Eigen::Vector3d>& p, double cell) : h(cell), pts(p) {
+    for (int i = 0; i < int(p.size()); ++i) bins[key(cellOf(p[std::size_t(i)]))].push_back(i);
+  }
+  Eigen::Vector3i cellOf(const Eigen::Vector3d& x) const {
+    return {int(std::floor(x.x() / h)), int(std::floor(x.y() / h)), int(std::floor(x.z() / h))};
+  }
+  static std::uint64_t key(const Eigen::Vector3i& c) {
+    auto u = [](int v) { return std::uint64_t(std::uint32_t(v)) & 0x1fffff; };
+    return u(c.x()) | (u(c.y()) << 21) | (u(c.z()) << 42);
+  }
+  /// Distance from x to the nearest point within about h (infinity when none).
+  double nearest(const Eigen::Vector3d& x) const {
+    const Eigen::Vector3i c = cellOf(x);
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        for (int k = -1; k <= 1; ++k) {
+          const auto it = bins.find(key(c + Eigen::Vector3i(i, j, k)));
+          if (it == bins.end()) continue;
+          for (int q : it->second) best = std::min(best, (pts[std::size_t(q)] - x).norm());
+        }
+    return best;
+  }
+};
+
+}  // namespace
+
+bool surfaceMirrorSymmetric(const std::vector<Eigen::Vector3d>& v, double tolerance) {
+  if (!(tolerance > 0)) throw std::invalid_argument("surfaceMirrorSymmetric: tolerance must be positive");
+  const PointGrid grid(v, 2 * tolerance);
+  for (const auto& p : v)
+    if (!(grid.nearest(Eigen::Vector3d(p.x(), -p.y(), p.z())) <= tolerance)) return false;
+  return true;
+}
+
+double foamMeshMirrorAsymmetry(const fs::path& meshDir) {
+  const fs::path file = meshDir / "constant" / "polyMesh" / "points";
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot be read");
+  // ASCII vectorField: header, then N, "(", N lines "(x y z)", ")".
+  std::string line;
+  long n = -1;
+  bool inHeader = false;
+  while (std::getline(in, line)) {
+    if (line.find("FoamFile") != std::string::npos) inHeader = true;
+    if (inHeader) {
+      if (line.find('}') != std::string::npos) inHeader = false;
+      continue;
+    }
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line.compare(first, 2, "//") == 0) continue;
+    if (std::isdigit(static_cast<unsigned char>(line[first]))) {
+      n = std::stol(line.substr(first));
+      break;
+    }
+  }
+  if (n < 0) throw std::runtime_error(file.string() + ": no point count (a binary file? manta writes ASCII)");
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(std::size_t(n));
+  while (long(pts.size()) < n && std::getline(in, line)) {
+    const auto open = line.find('(');
+    if (open == std::string::npos || line.find(')') == std::string::npos) continue;
+    std::istringstream v(line.substr(open + 1));
+    Eigen::Vector3d p;
+    if (v >> p.x() >> p.y() >> p.z()) pts.push_back(p);
+  }
+  if (long(pts.size()) != n)
+    throw std::runtime_error(fmt::format("{}: {} points read of {}", file.string(), pts.size(), n));
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const auto& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  // A bin of 1e-6 of the grid's extent: a mirrored grid (points written to 10 digits) matches to
+  // 1e-9 of it; an unmatched point counts as at least one bin away.
+  const double h = 1e-6 * std::max(1e-12, (hi - lo).maxCoeff());
+  const PointGrid grid(pts, h);
+  double worst = 0;
+  for (const auto& p : pts) worst = std::max(worst, std::min(grid.nearest(Eigen::Vector3d(p.x(), -p.y(), p.z())), h));
+  return worst;
+}
+
 void writeRotatingFrameCheckCase(const fs::path& dir, const CaptiveCondition& arm, double boxSize, int cells,
                                  int iterations, bool withSource) {
   const Eigen::Vector3d h = Eigen::Vector3d::Constant(boxSize / 2);
@@ -711,6 +803,7 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
         if (runAllrun(meshDir, options_.processes) != 0) fail(meshDir, "meshing failed\n" + logTail(meshDir));
       }
       checkMeshLog(meshDir);
+      checkMirror(meshDir);
       notify(messages_, MessageLevel::Info,
              fmt::format("  running {} ({} iterations, {} rank{}) …\n", caseDir.string(), options_.iterations,
                          options_.processes, options_.processes > 1 ? "s" : ""));
@@ -740,6 +833,16 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
              std::string("checkMesh failed: ") + fatal + " (see " + (meshDir / "log.checkMesh").string() + ")");
   }
 
+  // A grid meshed as a half and mirrored must be mirror-symmetric: checked on its points.
+  void checkMirror(const fs::path& meshDir) const {
+    if (!fs::exists(meshDir / "system" / "mirrorMeshDict")) return;
+    const double a = foamMeshMirrorAsymmetry(meshDir);
+    if (a > 1e-7 * frame_.length)
+      fail(meshDir, fmt::format("the mirrored grid is not mirror-symmetric: a point's mirror image is {:.3g} m from "
+                                "the nearest point (see log.mirrorMesh)",
+                                a));
+  }
+
   static long cellCount(const fs::path& meshDir) {
     std::ifstream in(meshDir / "log.checkMesh");
     for (std::string l; std::getline(in, l);)
@@ -758,16 +861,28 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
     writeStlAscii(surf, dir / "constant" / "triSurface" / "vehicle.stl");
     const auto solids = stlSolids(dir / "constant" / "triSurface" / "vehicle.stl");
 
-    // Background box 17 L × 28 D × 28 D (seed), 5 L of it ahead of the nose; cubic cells.
+    // Background box 17 L × 28 D × 28 D (seed), 5 L of it ahead of the nose; cubic cells. A
+    // port–starboard symmetric surface is meshed on the half y ≥ 0 and mirrored.
+    const bool mirror = mirrored(surf);
     const double d0 = m.backgroundCell * D;
-    Eigen::Vector3d lo(frame_.tailX - 11 * L, -14 * D, -14 * D), hi(frame_.noseX + 5 * L, 14 * D, 14 * D);
+    Eigen::Vector3d lo(frame_.tailX - 11 * L, mirror ? 0.0 : -14 * D, -14 * D),
+        hi(frame_.noseX + 5 * L, 14 * D, 14 * D);
     Eigen::Vector3i n;
     for (int i = 0; i < 3; ++i) {
-      n[i] = std::max(4, int(std::lround((hi[i] - lo[i]) / d0)));
+      n[i] = std::max(mirror && i == 1 ? 2 : 4, int(std::lround((hi[i] - lo[i]) / d0)));
       const double extra = n[i] * d0 - (hi[i] - lo[i]);
-      lo[i] -= extra / 2, hi[i] += extra / 2;
+      if (mirror && i == 1)
+        hi[i] += extra;  // the symmetry plane stays at y = 0
+      else
+        lo[i] -= extra / 2, hi[i] += extra / 2;
     }
-    writeText(dir / "system" / "blockMeshDict", blockMeshDict(lo, hi, n));
+    writeText(dir / "system" / "blockMeshDict", blockMeshDict(lo, hi, n, mirror));
+    if (mirror)
+      writeText(dir / "system" / "mirrorMeshDict",
+                header("dictionary", "mirrorMeshDict", "system") +
+                    fmt::format("planeType       pointAndNormal;\npointAndNormalDict\n{{\n    point   (0 0 0);\n"
+                                "    normal  (0 -1 0);\n}}\nplaneTolerance  {:.3g};\n",
+                                1e-6 * L));
     // Pre-refinement (refineHexMesh, which keeps snappy's cell levels): snappy's surface
     // refinement only sees cells whose centre-to-centre lines cross the surface, so a body
     // thinner than the background cells would be missed. Each pass halves the cells in a
@@ -889,9 +1004,15 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
                                   "  rm -rf processor*\n"
                                   "else\n"
                                   "  step snappyHexMesh snappyHexMesh -overwrite\n"
-                                  "fi\n"
+                                  "fi\n" +
+                                  std::string(mirror ? "step mirrorMesh mirrorMesh -overwrite\n" : "") +
                                   "step checkMesh checkMesh -constant\n"
                                   "touch .manta_done\n");
+  }
+
+  // Whether a surface's grid is meshed on the half and mirrored (OpenFoamOptions::mirror).
+  bool mirrored(const SurfaceMesh& surf) const {
+    return options_.mirror && surfaceMirrorSymmetric(surf.vertices, 1e-9 * frame_.length);
   }
 
   void writeRunCase(const fs::path& dir, const fs::path& meshDir, const CaptiveCondition& c) const {

@@ -3,6 +3,7 @@
 // sphere at Re = 100, the body-free rotating frame of the arm, and failed runs.
 #include "manta/cfd/openfoam.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -297,4 +298,70 @@ TEST(OpenFoamChain, AWorkFolderOfAnotherCampaignIsRefused) {
   EXPECT_THROW(writeFoamCampaignScripts(top, m), manta::InputError);
   fs::remove(caseDir / ".manta_campaign");
   refused(OpenFoamOptions::Mode::Collect, "aaaaaaaaaaaaaaaa", "missing: ");
+}
+
+// The mirror check on grid points: a mirrored set of points gives 0, one point moved gives the
+// distance to its mirror's nearest point (or the search bin, 1e-6 of the extent, when none is
+// that close); a surface check finds an off-centre bump.
+TEST(OpenFoamMirror, AsymmetryOfPointsAndSurfaces) {
+  const fs::path dir = freshDir("foam_mirror_points");
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 5; ++j)
+      pts.push_back({0.3 * i, 0.1 + 0.25 * j, 0.05 * i * j}), pts.push_back({0.3 * i, -(0.1 + 0.25 * j), 0.05 * i * j});
+  pts.push_back({0.2, 0.0, 0.3});  // on the plane: its own mirror
+  auto writePoints = [&](const std::vector<Eigen::Vector3d>& p) {
+    std::string t =
+        "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class vectorField;\n    object points;\n}\n\n";
+    t += std::to_string(p.size()) + "\n(\n";
+    for (const auto& x : p) t += fmt::format("({} {} {})\n", x.x(), x.y(), x.z());
+    t += ")\n";
+    write(dir / "constant" / "polyMesh" / "points", t);
+  };
+  writePoints(pts);
+  EXPECT_EQ(foamMeshMirrorAsymmetry(dir), 0.0);
+  EXPECT_TRUE(surfaceMirrorSymmetric(pts, 1e-9));
+  auto bent = pts;
+  bent[3].y() += 1e-3;  // an asymmetric grid
+  writePoints(bent);
+  EXPECT_GT(foamMeshMirrorAsymmetry(dir), 1e-6);
+  EXPECT_FALSE(surfaceMirrorSymmetric(bent, 1e-9));
+  EXPECT_THROW(foamMeshMirrorAsymmetry(dir / "missing"), std::runtime_error);
+}
+
+// Mirror-symmetric grids by construction (issue 18): a 2:1 spheroid at Re = 100 on the half grid
+// mirrored by mirrorMesh has every point's mirror image in the grid, no side force straight ahead,
+// and ±β runs that mirror each other (Y, K and N opposite, X, Z and M equal).
+TEST(OpenFoamChain, MirroredGridGivesMirroredLoads) {
+  if (!haveOpenFoam()) GTEST_SKIP() << "OpenFOAM not installed";
+  const fs::path work = freshDir("foam_mirror");
+  write(work / "spheroid.toml",
+        "[vehicle]\nname = \"spheroid 2:1\"\n[hull]\ntype = \"spheroid\"\nlength = 1.0\ndiameter = 0.5\n"
+        "[reference]\nrho = 1000.0\nnu = 0.01\nlength = 1.0\norigin_aft_of_nose = 0.5\n");
+  const auto vf = readVehicleFile(work / "spheroid.toml");
+  OpenFoamOptions o;
+  o.turbulent = false;
+  o.iterations = 300;
+  o.window = 50;
+  o.workDir = work / "cases";
+  auto solver = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 4000), o, vf.reference);
+  CaptiveCondition straight{CaptiveTest::Straight, 1.0}, port{CaptiveTest::Drift, 1.0},
+      starboard{CaptiveTest::Drift, 1.0};
+  port.drift = 5 * M_PI / 180;
+  starboard.drift = -5 * M_PI / 180;
+  const auto batch = runMatrix(*solver, {straight, port, starboard}, "");
+  ASSERT_TRUE(batch.failures.empty()) << batch.failures.front().what();
+  ASSERT_EQ(batch.runs.size(), 3u);
+  EXPECT_EQ(foamMeshMirrorAsymmetry(o.workDir / foamMeshName(straight)), 0.0);
+  const auto& s = batch.runs[0].prime;
+  const auto& p = batch.runs[1].prime;
+  const auto& q = batch.runs[2].prime;
+  const double X = std::abs(s[0]);
+  EXPECT_LT(std::abs(s[1]), 1e-6 * X) << "side force straight ahead";
+  EXPECT_LT(std::abs(s[5]), 1e-6 * X) << "yaw moment straight ahead";
+  for (int k : {1, 3, 5}) EXPECT_NEAR(p[k], -q[k], 1e-5 * X) << "load " << k << " at ±5° drift";
+  for (int k : {0, 2, 4}) EXPECT_NEAR(p[k], q[k], 1e-5 * X) << "load " << k << " at ±5° drift";
+  EXPECT_GT(std::abs(p[1]), 100 * 1e-5 * X);  // the side force itself is not round-off
+  RecordProperty("straight_Yp_over_Xp", std::to_string(s[1] / X));
+  RecordProperty("drift_Yp_sum_over_Xp", std::to_string((p[1] + q[1]) / X));
 }

@@ -67,6 +67,11 @@ struct OpenFoamOptions {
   double turbulenceIntensity = 0.005;  ///< far-field I (k∞ = 1.5 (I U)²)
   double viscosityRatio = 5;           ///< far-field ν_t / ν (ω∞ = k∞ / (ν ν_t/ν))
   double designSpeed = 3.0;            ///< speed the first layer height is sized for [m/s]
+  /// Mirror-symmetric grids by construction: where the (deflected) surface is port–starboard
+  /// symmetric, mesh the half y ≥ 0 with a symmetry plane and mirror it (mirrorMesh), so that the
+  /// grid and with it the straight-ahead solution are exactly symmetric and ±β runs mirror each
+  /// other. A rudder deflection breaks the symmetry: those grids are meshed whole.
+  bool mirror = true;
   /// prepare: write the cases, run nothing; collect: read finished cases, run nothing.
   enum class Mode { Run, Prepare, Collect } mode = Mode::Run;
   /// The campaign the cases belong to (pipeline's CampaignIdentity::key()): written into the work
@@ -80,6 +85,7 @@ struct OpenFoamOptions {
   template <class Visit>
   void forEachSetting(Visit&& visit) const {
     mesh.forEachSetting(visit);
+    visit("mirror", std::string_view(mirror ? "half mesh mirrored" : "whole mesh"));
     visit("iterations", iterations), visit("window", window), visit("force_band", forceBand);
     visit("turbulence", std::string_view(turbulent ? "kOmegaSST wall functions" : "laminar"));
     visit("I", turbulenceIntensity), visit("nut/nu", viscosityRatio), visit("design_speed", designSpeed);
@@ -109,6 +115,16 @@ struct FoamConvergence {
 };
 FoamConvergence judgeFoamConvergence(const FoamForceHistory& h, int window, double tolerance, double forceScale,
                                      double momentScale);
+
+/// True when every vertex of the surface has its mirror image (y → −y) among the vertices, within
+/// `tolerance` [m]: the surface is port–starboard symmetric.
+bool surfaceMirrorSymmetric(const std::vector<Eigen::Vector3d>& vertices, double tolerance);
+
+/// The largest distance from a grid point's mirror image (y → −y) to the nearest grid point [m],
+/// looked for within 10⁻⁶ of the grid's extent (a point without a mirror that close counts as that
+/// far): 0 for a mirrored grid. Reads <meshDir>/constant/polyMesh/points (ASCII). Throws
+/// std::runtime_error naming the file when it cannot be read.
+double foamMeshMirrorAsymmetry(const std::filesystem::path& meshDir);
 
 /// Writes a body-free rotating-frame case (a box centred on the body origin, SRFSimpleFoam,
 /// far field at the arm's relative velocity −V_B − Ω×r): the check that the uniform source
