@@ -33,8 +33,10 @@ struct Args {
   std::vector<std::string> without;
   bool fit = false;
   std::string solver = "panel", foamMesh = "coarse", work;
-  int np = 1, iterations = 800, stlPanels = 16000;
-  bool prepare = false, collect = false, laminar = false;
+  int np = 1, iterations = 800, stlPanels = 16000, window = 200;
+  bool prepare = false, collect = false, laminar = false, wholeMesh = false;
+  std::string stop = "forces";
+  double residual = 1e-5, forceBand = 0.05;
 };
 
 std::string addedMassJson(const Eigen::Matrix<double, 6, 6>& M, const Eigen::Matrix<double, 6, 6>& P,
@@ -74,7 +76,12 @@ int runCaptive(const Args& a) {
     fo.mesh = cfd::foamMeshPreset(a.foamMesh);
     fo.processes = a.np;
     fo.iterations = a.iterations;
-    fo.window = std::min(fo.window, std::max(2, a.iterations / 4));
+    fo.window = std::min(a.window, std::max(2, a.iterations / 4));
+    fo.forceBand = a.forceBand;
+    fo.residualTolerance = a.residual;
+    fo.mirror = !a.wholeMesh;
+    for (int k = 0; k < 4; ++k)
+      if (a.stop == cfd::kFoamStopNames[k]) fo.stop = static_cast<cfd::OpenFoamOptions::Stop>(k);
     fo.turbulent = !a.laminar;
     fo.workDir = !a.work.empty()  ? fs::path(a.work)
                  : !a.out.empty() ? fs::path(a.out) / "openfoam"
@@ -186,7 +193,27 @@ void addCaptiveCommand(CLI::App& app, Commands& commands) {
   cap->add_option("--mesh", a->foamMesh, "openfoam mesh preset: coarse (<= 300 k cells), medium, fine (cluster)")
       ->check(CLI::IsMember({"coarse", "medium", "fine"}));
   cap->add_option("--np", a->np, "openfoam: MPI ranks per case")->check(CLI::PositiveNumber);
-  cap->add_option("--iterations", a->iterations, "openfoam: SIMPLE iterations per run")->check(CLI::Range(10, 1000000));
+  cap->add_option("--iterations", a->iterations, "openfoam: SIMPLE iterations per run (the cap with --stop)")
+      ->check(CLI::Range(10, 1000000));
+  cap->add_option("--stop", a->stop,
+                  "openfoam: stop a run before the cap on its force history (band over the window), its residuals, "
+                  "either, or never (iterations)")
+      ->check(CLI::IsMember({"forces", "residuals", "either", "iterations"}))
+      ->capture_default_str();
+  cap->add_option("--window", a->window, "openfoam: trailing window of the force history [iterations]")
+      ->check(CLI::Range(2, 1000000))
+      ->capture_default_str();
+  cap->add_option("--force-band", a->forceBand,
+                  "openfoam: converged when every load's band (max - min) over the window is within this fraction of "
+                  "its mean")
+      ->check(CLI::Range(1e-9, 1.0))
+      ->capture_default_str();
+  cap->add_option("--residual", a->residual, "openfoam: initial-residual tolerance of --stop residuals|either")
+      ->check(CLI::Range(1e-15, 1.0))
+      ->capture_default_str();
+  cap->add_flag("--whole-mesh", a->wholeMesh,
+                "openfoam: mesh the whole domain even where the vehicle is port-starboard symmetric (default: "
+                "mesh the half and mirror it)");
   cap->add_option("--stl-panels", a->stlPanels, "openfoam: panels of the vehicle STL given to snappyHexMesh")
       ->check(CLI::Range(50, 2000000));
   cap->add_option("--work", a->work, "openfoam: campaign folder for the cases (default: <out>/openfoam)");

@@ -168,19 +168,22 @@ std::string blockMeshDict(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, 
   return s;
 }
 
+// `modifiable`: OpenFOAM rereads the controlDict while it runs (the force-history stop sets stopAt).
 std::string controlDict(const std::string& application, int iterations, const std::string& velocity, double rho,
-                        bool withForces, bool turbulent) {
+                        bool withForces, bool turbulent, bool modifiable = false) {
   std::string s = header("dictionary", "controlDict", "system");
   s += fmt::format(
       "application     {};\nstartFrom       latestTime;\nstartTime       0;\nstopAt          endTime;\n"
       "endTime         {};\ndeltaT          1;\nwriteControl    timeStep;\nwriteInterval   {};\npurgeWrite      2;\n"
       "writeFormat     ascii;\nwritePrecision  10;\nwriteCompression off;\ntimeFormat      general;\n"
-      "timePrecision   8;\nrunTimeModifiable false;\n\nfunctions\n{{\n",
-      application, iterations, [iterations] {
+      "timePrecision   8;\nrunTimeModifiable {};\n\nfunctions\n{{\n",
+      application, iterations,
+      [iterations] {
         int w = std::min(iterations, 100);  // a divisor of the iteration count: the last one is written
         while (iterations % w != 0) --w;
         return w;
-      }());
+      }(),
+      modifiable ? "true" : "false");
   if (withForces) {
     // Forces about the moment origin (the mesh origin) in body axes: no transformation needed.
     s += fmt::format(
@@ -222,7 +225,8 @@ std::string fvSchemes(const std::string& velocity, bool turbulent) {
   return s;
 }
 
-std::string fvSolution(const std::string& velocity, bool turbulent) {
+// `residual` > 0: SIMPLE stops when every initial residual is below it (residualControl).
+std::string fvSolution(const std::string& velocity, bool turbulent, double residual = 0) {
   std::string s = header("dictionary", "fvSolution", "system");
   const std::string others = turbulent ? "(" + velocity + "|k|omega)" : velocity;
   s += "solvers\n{\n"
@@ -233,7 +237,11 @@ std::string fvSolution(const std::string& velocity, bool turbulent) {
        "\"\n    {\n        solver          smoothSolver;\n        smoother        symGaussSeidel;\n"
        "        tolerance       1e-8;\n        relTol          0.1;\n    }\n}\n\n"
        // SIMPLEC (consistent) with the relaxation of notes §5.
-       "SIMPLE\n{\n    consistent      yes;\n    nNonOrthogonalCorrectors 0;\n}\n\n"
+       "SIMPLE\n{\n    consistent      yes;\n    nNonOrthogonalCorrectors 0;\n" +
+       (residual > 0 ? fmt::format("    residualControl\n    {{\n        p {0:g};\n        \"{1}\" {0:g};\n    }}\n",
+                                   residual, others)
+                     : std::string()) +
+       "}\n\n"
        // U 0.7, k and ω 0.5: the AFF-8 coarse drift runs need more relaxation than notes §5's 0.9/0.7.
        "relaxationFactors\n{\n    fields { p 1; }\n    equations\n    {\n        " +
        velocity + " 0.7;\n        k 0.5;\n        omega 0.5;\n    }\n}\n";
@@ -1019,10 +1027,14 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
     const bool rotating = c.rotation().norm() > 0;
     const std::string U = rotating ? "Urel" : "U";
     const std::string app = rotating ? "SRFSimpleFoam" : "simpleFoam";
+    using Stop = OpenFoamOptions::Stop;
+    const bool forceStop = options_.stop == Stop::Forces || options_.stop == Stop::Either;
+    const bool residualStop = options_.stop == Stop::Residuals || options_.stop == Stop::Either;
     writeText(dir / "system" / "controlDict",
-              controlDict(app, options_.iterations, U, ref_.rho, true, options_.turbulent));
+              controlDict(app, options_.iterations, U, ref_.rho, true, options_.turbulent, forceStop));
     writeText(dir / "system" / "fvSchemes", fvSchemes(U, options_.turbulent));
-    writeText(dir / "system" / "fvSolution", fvSolution(U, options_.turbulent));
+    writeText(dir / "system" / "fvSolution",
+              fvSolution(U, options_.turbulent, residualStop ? options_.residualTolerance : 0.0));
     writeText(dir / "system" / "decomposeParDict", decomposeParDict(options_.processes));
     writeText(dir / "constant" / "transportProperties", transportProperties(ref_.nu));
     writeText(dir / "constant" / "turbulenceProperties", turbulenceProperties(options_.turbulent));
@@ -1069,15 +1081,54 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
                   "    step decomposePar decomposePar -force\n"
                   "    touch .manta_decomposed\n"
                   "  fi\n"
-                  "  step " +
-                  app + " $MPI " + app +
-                  " -parallel\n"
+                  "  SOLVE=\"$MPI " +
+                  app +
+                  " -parallel\"\n"
                   "else\n"
-                  "  step " +
-                  app + " " + app +
+                  "  SOLVE=" +
+                  app +
                   "\n"
-                  "fi\n"
-                  "touch .manta_done\n");
+                  "fi\n" +
+                  (forceStop ? forceWatcher(app, c) : "step " + app + " $SOLVE\n") + "touch .manta_done\n");
+  }
+
+  // The force-history stop inside the Allrun: the solver runs in the background and every 10 s
+  // the band (max − min) of each load over the trailing window of the newest forces folder is
+  // compared with forceBand × max(|mean|, 10⁻³ of the load scale ½ρU²L² or ½ρU²L³), the same test
+  // as judgeFoamConvergence; when every load is within it, stopAt writeNow ends the run at the
+  // next iteration with its fields written. A restarted run (startFrom latestTime) writes a new
+  // forces folder and is judged on its own window.
+  std::string forceWatcher(const std::string& app, const CaptiveCondition& c) const {
+    const double q = 0.5 * ref_.rho * c.speed * c.speed, L = ref_.length;
+    return fmt::format(
+        R"sh(# Stop on the force history (manta: --stop forces): band over the last {0} iterations within {1:g}.
+forces_converged() {{
+  local d
+  d=$(ls -d postProcessing/forces/*/ 2>/dev/null | sed 's|/$||' | awk -F/ '{{print $NF " " $0}}' | sort -g | tail -1 | cut -d' ' -f2)
+  [ -n "$d" ] && [ -f "$d/force.dat" ] && [ -f "$d/moment.dat" ] || return 1
+  paste <(grep -v '^#' "$d/force.dat" | tail -n {0}) <(grep -v '^#' "$d/moment.dat" | tail -n {0}) | tr '()' '  ' |
+    awk -v W={0} -v tol={1:.10g} -v fs={2:.10g} -v ms={3:.10g} '
+      {{ n++; for (k = 0; k < 6; k++) {{ v = (k < 3) ? $(2 + k) : $(12 + k - 3); s[k] += v;
+           if (n == 1 || v < lo[k]) lo[k] = v; if (n == 1 || v > hi[k]) hi[k] = v }} }}
+      END {{ if (n < W) exit 1; for (k = 0; k < 6; k++) {{ m = s[k] / n; a = (m < 0) ? -m : m;
+               f = (k < 3 ? fs : ms) * 1e-3; if (a < f) a = f; if (hi[k] - lo[k] > tol * a) exit 1 }} exit 0 }}'
+}}
+echo "log.{4}" > .manta_step
+$SOLVE > log.{4} 2>&1 &
+pid=$!
+stopped=0
+rm -f log.manta_stop
+while kill -0 $pid 2> /dev/null; do
+  sleep 10
+  if [ $stopped = 0 ] && forces_converged; then
+    foamDictionary system/controlDict -entry stopAt -set writeNow > /dev/null 2>&1 && stopped=1
+    echo "manta: forces converged (band within {1:g} over {0} iterations): stopping" > log.manta_stop
+  fi
+done
+wait $pid || {{ echo "manta: '$SOLVE' failed in $PWD (see log.{4})" >&2; exit 1; }}
+foamDictionary system/controlDict -entry stopAt -set endTime > /dev/null 2>&1
+)sh",
+        options_.window, options_.forceBand, q * L * L, q * L * L * L, app);
   }
 
   CaptiveRun collectCase(const fs::path& caseDir, const fs::path& meshDir, const CaptiveCondition& c,

@@ -365,3 +365,65 @@ TEST(OpenFoamChain, MirroredGridGivesMirroredLoads) {
   RecordProperty("straight_Yp_over_Xp", std::to_string(s[1] / X));
   RecordProperty("drift_Yp_sum_over_Xp", std::to_string((p[1] + q[1]) / X));
 }
+
+namespace {
+int iterationsOf(const std::string& notes) {
+  const auto p = notes.find(" iterations");
+  const auto b = notes.rfind(", ", p);
+  return std::stoi(notes.substr(b + 2, p - b - 2));
+}
+}  // namespace
+
+// Convergence control (issue 18): a run stops on its force history (the band over the window,
+// checked by the case's own Allrun) or on its residuals well before the cap, and a run that did
+// not finish continues from its latest time instead of starting again.
+TEST(OpenFoamChain, StopsOnForcesOrResidualsAndRestartsFromTheLatestTime) {
+  if (!haveOpenFoam()) GTEST_SKIP() << "OpenFOAM not installed";
+  const auto vf = readVehicleFile(manta::test::sourcePath("data/geometry/sphere_re100.toml"));
+  const fs::path work = freshDir("foam_stop");
+  const CaptiveCondition tow{CaptiveTest::Straight, 1.0};
+  auto runWith = [&](OpenFoamOptions::Stop stop, int cap, const std::string& folder) {
+    OpenFoamOptions o;
+    o.turbulent = false;
+    o.iterations = cap;
+    o.window = 40;
+    o.forceBand = 2e-3;
+    o.stop = stop;
+    o.residualTolerance = 1e-4;
+    o.workDir = work / folder;
+    auto solver = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 2000), o, vf.reference);
+    return solver->run(tow);
+  };
+  const auto byForces = runWith(OpenFoamOptions::Stop::Forces, 3000, "forces");
+  EXPECT_LT(iterationsOf(byForces.notes), 1000) << byForces.notes;
+  EXPECT_NE(byForces.notes.find("; converged"), std::string::npos) << byForces.notes;
+  EXPECT_NE(manta::readTextFile(work / "forces" / foamCaseName(tow) / "log.manta_stop").find("manta: forces converged"),
+            std::string::npos);
+  RecordProperty("iterations_forces", iterationsOf(byForces.notes));
+  const auto byResiduals = runWith(OpenFoamOptions::Stop::Residuals, 3000, "residuals");
+  EXPECT_LT(iterationsOf(byResiduals.notes), 3000) << byResiduals.notes;
+  EXPECT_NE(
+      manta::readTextFile(work / "residuals" / foamCaseName(tow) / "log.simpleFoam").find("SIMPLE solution converged"),
+      std::string::npos);
+  // A run cut short at 60 iterations and restarted with a cap of 120 continues from time 60.
+  const auto first = runWith(OpenFoamOptions::Stop::Iterations, 60, "restart");
+  EXPECT_EQ(iterationsOf(first.notes), 60);
+  const fs::path caseDir = work / "restart" / foamCaseName(tow);
+  fs::remove(caseDir / ".manta_done");
+  std::string control = manta::readTextFile(caseDir / "system" / "controlDict");
+  control.replace(control.find("endTime         60;"), 19, "endTime         120;");
+  write(caseDir / "system" / "controlDict", control);
+  OpenFoamOptions o;
+  o.turbulent = false;
+  o.iterations = 60;  // the case as written is kept: only its missing .manta_done makes it run
+  o.window = 40;
+  o.stop = OpenFoamOptions::Stop::Iterations;
+  o.workDir = work / "restart";
+  auto again = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 2000), o, vf.reference);
+  const auto second = again->run(tow);
+  EXPECT_TRUE(fs::exists(caseDir / "postProcessing" / "forces" / "60")) << "the restart wrote its own forces folder";
+  const auto h = readFoamForces(caseDir);
+  EXPECT_EQ(h.time.size(), 120u);
+  EXPECT_DOUBLE_EQ(h.time.back(), 120.0);
+  EXPECT_EQ(iterationsOf(second.notes), 120);
+}

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "manta/cfd/captive.hpp"
+#include "manta/common/enum_names.hpp"
 
 namespace manta::cfd {
 
@@ -53,6 +54,10 @@ struct FoamMeshSpec {
 /// (the seed's ~24 M, a cluster). Throws std::invalid_argument for another name.
 FoamMeshSpec foamMeshPreset(const std::string& name);
 
+struct OpenFoamOptions;
+/// The names of the stop criteria on the command line (--stop).
+inline constexpr const char* kFoamStopNames[] = {"iterations", "residuals", "forces", "either"};
+
 /// Options of the OpenFOAM back end; validate() throws std::invalid_argument naming the field.
 struct OpenFoamOptions {
   FoamMeshSpec mesh = foamMeshPreset("coarse");
@@ -67,6 +72,13 @@ struct OpenFoamOptions {
   double turbulenceIntensity = 0.005;  ///< far-field I (k∞ = 1.5 (I U)²)
   double viscosityRatio = 5;           ///< far-field ν_t / ν (ω∞ = k∞ / (ν ν_t/ν))
   double designSpeed = 3.0;            ///< speed the first layer height is sized for [m/s]
+  /// When a run stops before the cap of `iterations`: never (the cap alone); when every initial
+  /// residual is below `residualTolerance` (OpenFOAM's residualControl); when every load's band
+  /// (max − min) over the trailing `window` is within `forceBand` (the criterion collect() judges
+  /// convergence by, checked while the solver runs by the case's own Allrun, so a case on a
+  /// cluster stops the same way); or at whichever of the two comes first.
+  enum class Stop { Iterations, Residuals, Forces, Either } stop = Stop::Forces;
+  double residualTolerance = 1e-5;
   /// Mirror-symmetric grids by construction: where the (deflected) surface is port–starboard
   /// symmetric, mesh the half y ≥ 0 with a symmetry plane and mirror it (mirrorMesh), so that the
   /// grid and with it the straight-ahead solution are exactly symmetric and ±β runs mirror each
@@ -87,6 +99,11 @@ struct OpenFoamOptions {
     mesh.forEachSetting(visit);
     visit("mirror", std::string_view(mirror ? "half mesh mirrored" : "whole mesh"));
     visit("iterations", iterations), visit("window", window), visit("force_band", forceBand);
+    visit("stop", std::string_view(stop == Stop::Iterations  ? "iterations"
+                                   : stop == Stop::Residuals ? "residuals"
+                                   : stop == Stop::Forces    ? "forces"
+                                                             : "either"));
+    if (stop == Stop::Residuals || stop == Stop::Either) visit("residual", residualTolerance);
     visit("turbulence", std::string_view(turbulent ? "kOmegaSST wall functions" : "laminar"));
     visit("I", turbulenceIntensity), visit("nut/nu", viscosityRatio), visit("design_speed", designSpeed);
   }
