@@ -36,7 +36,7 @@ struct Args {
   int np = 1, iterations = 800, stlPanels = 16000, window = 200;
   bool prepare = false, collect = false, laminar = false, wholeMesh = false;
   std::string stop = "forces";
-  double residual = 1e-5, forceBand = 0.05;
+  double residual = 1e-5, forceBand = 0.05, gridRatio = 1;
 };
 
 std::string addedMassJson(const Eigen::Matrix<double, 6, 6>& M, const Eigen::Matrix<double, 6, 6>& P,
@@ -73,7 +73,7 @@ int runCaptive(const Args& a) {
   if (a.prepare && a.collect) throw std::invalid_argument("--prepare-only and --collect exclude each other");
   cfd::OpenFoamOptions fo;
   if (foam) {
-    fo.mesh = cfd::foamMeshPreset(a.foamMesh);
+    fo.mesh = cfd::scaledFoamMesh(cfd::foamMeshPreset(a.foamMesh), a.gridRatio);
     fo.processes = a.np;
     fo.iterations = a.iterations;
     fo.window = std::min(a.window, std::max(2, a.iterations / 4));
@@ -192,6 +192,11 @@ void addCaptiveCommand(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember({"panel", "openfoam"}));
   cap->add_option("--mesh", a->foamMesh, "openfoam mesh preset: coarse (<= 300 k cells), medium, fine (cluster)")
       ->check(CLI::IsMember({"coarse", "medium", "fine"}));
+  cap->add_option("--grid-ratio", a->gridRatio,
+                  "openfoam: every cell of the preset divided by this ratio (a grid family for manta db grid-study: "
+                  "e.g. 1, 1.414, 2)")
+      ->check(CLI::Range(0.25, 4.0))
+      ->capture_default_str();
   cap->add_option("--np", a->np, "openfoam: MPI ranks per case")->check(CLI::PositiveNumber);
   cap->add_option("--iterations", a->iterations, "openfoam: SIMPLE iterations per run (the cap with --stop)")
       ->check(CLI::Range(10, 1000000));

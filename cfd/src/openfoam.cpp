@@ -409,6 +409,16 @@ FoamMeshSpec foamMeshPreset(const std::string& name) {
   throw std::invalid_argument("mesh preset '" + name + "': expected coarse, medium or fine");
 }
 
+FoamMeshSpec scaledFoamMesh(const FoamMeshSpec& base, double ratio) {
+  if (!(ratio >= 0.25 && ratio <= 4)) throw std::invalid_argument("grid ratio: must be in [0.25, 4]");
+  FoamMeshSpec s = base;
+  if (ratio == 1) return s;
+  s.backgroundCell = base.backgroundCell / ratio;
+  s.name = fmt::format("{}/{:.4g}", base.name, ratio);
+  s.maxCells = static_cast<long>(std::ceil(double(base.maxCells) * std::max(1.0, ratio * ratio * ratio)));
+  return s;
+}
+
 void OpenFoamOptions::validate() const {
   auto bad = [](const std::string& field, const std::string& why) {
     throw std::invalid_argument("openfoam." + field + ": " + why);

@@ -427,3 +427,22 @@ TEST(OpenFoamChain, StopsOnForcesOrResidualsAndRestartsFromTheLatestTime) {
   EXPECT_DOUBLE_EQ(h.time.back(), 120.0);
   EXPECT_EQ(iterationsOf(second.notes), 120);
 }
+
+// The grid family of a study: every cell divided by the ratio, the levels kept, the name recording
+// it (so each member is a campaign of its own).
+TEST(OpenFoamOptions, ScaledGridFamily) {
+  const auto coarse = foamMeshPreset("coarse");
+  const auto finer = scaledFoamMesh(coarse, std::sqrt(2.0));
+  EXPECT_NEAR(finer.backgroundCell, coarse.backgroundCell / std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(finer.hullLevel[0], coarse.hullLevel[0]);
+  EXPECT_EQ(finer.name, "coarse/1.414");
+  EXPECT_GE(finer.maxCells, 2 * coarse.maxCells);
+  EXPECT_EQ(scaledFoamMesh(coarse, 1.0).name, "coarse");
+  EXPECT_THROW(scaledFoamMesh(coarse, 5.0), std::invalid_argument);
+  OpenFoamOptions a, b;
+  b.mesh = finer;
+  std::string ka, kb;
+  a.forEachSetting([&](const char* n, const auto& v) { ka += fmt::format("{}={};", n, v); });
+  b.forEachSetting([&](const char* n, const auto& v) { kb += fmt::format("{}={};", n, v); });
+  EXPECT_NE(ka, kb);
+}

@@ -58,6 +58,12 @@ struct OpenFoamOptions;
 /// The names of the stop criteria on the command line (--stop).
 inline constexpr const char* kFoamStopNames[] = {"iterations", "residuals", "forces", "either"};
 
+/// A member of a systematically refined family for a grid study: every cell of `base` divided by
+/// `ratio` in each direction (the background cell; the refinement levels, which are relative to
+/// it, stay), so h_base / h = ratio and the cell count grows about as ratio³. The name records it
+/// ("coarse/1.41"). Throws std::invalid_argument for a ratio outside [0.25, 4].
+FoamMeshSpec scaledFoamMesh(const FoamMeshSpec& base, double ratio);
+
 /// Options of the OpenFOAM back end; validate() throws std::invalid_argument naming the field.
 struct OpenFoamOptions {
   FoamMeshSpec mesh = foamMeshPreset("coarse");
