@@ -1023,9 +1023,19 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
                                   "else\n"
                                   "  step snappyHexMesh snappyHexMesh -overwrite\n"
                                   "fi\n" +
-                                  std::string(mirror ? "step mirrorMesh mirrorMesh -overwrite\n" : "") +
+                                  std::string(mirror ? "rm -rf half && mkdir -p half && cp -r constant/polyMesh half/\n"
+                                                       "step mirrorMesh mirrorMesh -overwrite\n"
+                                                     : "") +
                                   "step checkMesh checkMesh -constant\n"
                                   "touch .manta_done\n");
+  }
+
+  // Whether a condition runs on the half grid: its grid was mirrored (the half kept) and the flow
+  // is symmetric about the x–z plane (no drift, no rudder, no yaw or roll rate).
+  static bool halfDomain(const fs::path& meshDir, const CaptiveCondition& c) {
+    const Eigen::Vector3d w = c.rotation();
+    return fs::exists(meshDir / "system" / "mirrorMeshDict") && c.drift == 0 && c.rudder == 0 && w.x() == 0 &&
+           w.z() == 0;
   }
 
   // Whether a surface's grid is meshed on the half and mirrored (OpenFoamOptions::mirror).
@@ -1070,6 +1080,12 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
           return coefficients::captiveCsvRow(r);
         }());
     const std::string mesh = fs::relative(meshDir, dir).string();
+    // A condition symmetric about the x–z plane on a mirrored grid runs on the half grid with its
+    // symmetry plane: the solution is then symmetric by construction (on the whole grid the
+    // straight-ahead SUBOFF run broke symmetry, its side force growing from 10⁻³ N to 19 N over
+    // 250 iterations on the coarse grid), at half the cost; collect() doubles X, Z, M.
+    const bool half = halfDomain(meshDir, c);
+    const std::string polyMesh = half ? mesh + "/half/polyMesh" : mesh + "/constant/polyMesh";
     // The runs start from the uniform onset flow (0/): potentialFoam's initial field (singular at
     // the fins' sharp trailing edges) made simpleFoam diverge within ten iterations at 4° drift on
     // the coarse AFF-8 mesh; from the uniform field the same run converges.
@@ -1080,8 +1096,8 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
                   mesh + "/.manta_done ] || { echo \"manta: mesh " + mesh + " not made: run " + mesh +
                   "/Allrun first\" >&2; exit 2; }\n"
                   "  rm -rf constant/polyMesh && cp -r " +
-                  mesh +
-                  "/constant/polyMesh constant/\n"
+                  polyMesh + " constant/\n" + (half ? "  touch .manta_half\n" : "") +
+                  ""
                   // snappy's refinement history is not needed by the solver, and v1912's
                   // decomposePar crashes reading it.
                   "  rm -f constant/polyMesh/{cellLevel,pointLevel,level0Edge,refinementHistory,surfaceIndex}\n"
@@ -1150,12 +1166,19 @@ foamDictionary system/controlDict -entry stopAt -set endTime > /dev/null 2>&1
       fail(caseDir, std::string(e.what()) + "\n" + logTail(caseDir));
     }
     const double q = 0.5 * ref_.rho * c.speed * c.speed, L = ref_.length;
-    const auto conv = judgeFoamConvergence(h, options_.window, options_.forceBand, q * L * L, q * L * L * L);
+    auto conv = judgeFoamConvergence(h, options_.window, options_.forceBand, q * L * L, q * L * L * L);
     if (!conv.finite) fail(caseDir, "diverged: non-finite forces\n" + logTail(caseDir));
     CaptiveRun r;
     r.condition = c;
     r.loads = conv.mean;
-    for (int k = 0; k < 6; ++k) r.prime[k] = conv.mean[k] / (q * (k < 3 ? L * L : L * L * L));
+    const bool half = fs::exists(caseDir / ".manta_half");
+    if (half) {
+      // The half body's loads: the whole body's X, Z, M are twice them, Y, K, N vanish by symmetry.
+      r.loads = Vector6d(2 * conv.mean[0], 0, 2 * conv.mean[2], 0, 2 * conv.mean[4], 0);
+      conv.band = 2 * conv.band;
+      conv.band[1] = conv.band[3] = conv.band[5] = 0;
+    }
+    for (int k = 0; k < 6; ++k) r.prime[k] = r.loads[k] / (q * (k < 3 ? L * L : L * L * L));
     r.panels = int(cellCount(meshDir));
     r.wallTime = wall;
     r.solver = "openfoam";
@@ -1166,6 +1189,7 @@ foamDictionary system/controlDict -entry stopAt -set endTime > /dev/null 2>&1
         "K' {:.2e} M' {:.2e} N' {:.2e}; {}",
         r.panels, conv.iterations, conv.window, bandPrime[0], bandPrime[1], bandPrime[2], bandPrime[3], bandPrime[4],
         bandPrime[5], conv.converged ? "converged" : "NOT converged");
+    if (half) r.notes += "; half domain with a symmetry plane (X, Z, M doubled; Y, K, N zero by symmetry)";
     if (const std::string d = runDiagnostics(caseDir); !d.empty()) r.notes += "; " + d;
     // The box reaches 14 D to either side: a shorter arm puts its pivot inside the domain, where
     // the still water's relative velocity reverses and the far field stops being an inflow.

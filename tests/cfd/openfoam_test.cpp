@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -30,8 +31,9 @@ void write(const fs::path& f, const std::string& text) {
   std::ofstream(f) << text;
 }
 
+// Per process: two test runs at once (a CI run beside a developer's) must not share case folders.
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / name;
+  const fs::path d = fs::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -343,6 +345,7 @@ TEST(OpenFoamChain, MirroredGridGivesMirroredLoads) {
   o.turbulent = false;
   o.iterations = 300;
   o.window = 50;
+  o.stop = OpenFoamOptions::Stop::Iterations;  // both drift runs to the same iteration
   o.workDir = work / "cases";
   auto solver = makeOpenFoamCaptiveSolver(vf.vehicle, MeshOptions::forPanelCount(vf.vehicle, 4000), o, vf.reference);
   CaptiveCondition straight{CaptiveTest::Straight, 1.0}, port{CaptiveTest::Drift, 1.0},
@@ -357,8 +360,10 @@ TEST(OpenFoamChain, MirroredGridGivesMirroredLoads) {
   const auto& p = batch.runs[1].prime;
   const auto& q = batch.runs[2].prime;
   const double X = std::abs(s[0]);
-  EXPECT_LT(std::abs(s[1]), 1e-6 * X) << "side force straight ahead";
-  EXPECT_LT(std::abs(s[5]), 1e-6 * X) << "yaw moment straight ahead";
+  // Straight ahead: the half grid with its symmetry plane, so Y, K, N vanish exactly.
+  EXPECT_EQ(s[1], 0.0);
+  EXPECT_EQ(s[5], 0.0);
+  EXPECT_NE(batch.runs[0].notes.find("half domain"), std::string::npos) << batch.runs[0].notes;
   for (int k : {1, 3, 5}) EXPECT_NEAR(p[k], -q[k], 1e-5 * X) << "load " << k << " at ±5° drift";
   for (int k : {0, 2, 4}) EXPECT_NEAR(p[k], q[k], 1e-5 * X) << "load " << k << " at ±5° drift";
   EXPECT_GT(std::abs(p[1]), 100 * 1e-5 * X);  // the side force itself is not round-off
