@@ -117,11 +117,11 @@ def main():
         fail(f"{root}: no {velocity}_wake.raw")
     W = read_raw(w_file[0])
     Cp = P[:, 3] / (0.5 * U * U)
-    fig = plt.figure(figsize=(12, 7.5))
-    grid = fig.add_gridspec(2, 2, width_ratios=[2.2, 1])
+    fig = plt.figure(figsize=(12, 10))
+    grid = fig.add_gridspec(3, 2, height_ratios=[1, 1, 1.6])
     lim = numpy.percentile(numpy.abs(Cp), 99)
     for k, (side, sel, title) in enumerate(((1, P[:, 1] >= 0, "starboard side"), (-1, P[:, 1] < 0, "port side"))):
-        ax = fig.add_subplot(grid[k, 0])
+        ax = fig.add_subplot(grid[k, :])
         order = numpy.argsort(side * P[sel, 1])  # the near side drawn last
         size = max(1.0, 8000.0 / max(1, int(sel.sum())))  # about filled at any face count
         sc = ax.scatter(P[sel, 0][order], P[sel, 2][order], c=Cp[sel][order], s=size, cmap="RdBu_r",
@@ -132,29 +132,37 @@ def main():
         ax.set_title(f"C_p = p / (U²/2), {title}", fontsize=10)
         ax.set_xlabel("x [m] (forward, from the moment origin)")
         ax.set_ylabel("z [m] (down)")
-        fig.colorbar(sc, ax=ax, shrink=0.8, label="C_p")
-    ax = fig.add_subplot(grid[:, 1])
-    # The water's axial speed past the body (the onset is along −x in body axes): 1 outside the wake.
+        fig.colorbar(sc, ax=ax, shrink=0.9, label="C_p", pad=0.01)
+    # The water's axial speed past the body (the onset is along −x in body axes): 1 outside the wake;
+    # and the cross-flow relative to the onset's, which shows the vortices.
     y, z, ux = W[:, 1], W[:, 2], -W[:, 3] / U
     R = 1.5 * max(numpy.abs(P[:, 1]).max(), numpy.abs(P[:, 2]).max())  # the vehicle's span and a half
     keep = (numpy.abs(y) < R) & (numpy.abs(z) < R)
     if keep.sum() < 10:
         fail("wake plane: too few samples near the axis")
-    tc = ax.tricontourf(y[keep], z[keep], ux[keep], levels=20, cmap="viridis")
-    fig.colorbar(tc, ax=ax, shrink=0.8, label="axial water speed / U")
-    step = max(1, int(keep.sum() / 400))
+    far = ~keep if (~keep).sum() > 0 else keep
+    v0, w0 = numpy.median(W[far, 4]), numpy.median(W[far, 5])
+    dv, dw = (W[:, 4] - v0) / U, (W[:, 5] - w0) / U
+    x_plane = x_tail - 0.1 * L
+    step = max(1, int(keep.sum() / 500))
     idx = numpy.nonzero(keep)[0][::step]
-    ax.quiver(y[idx], z[idx], W[idx, 4] / U, W[idx, 5] / U, color="white", scale=3, width=0.004)
-    ax.set_aspect("equal")
-    ax.invert_yaxis()
-    ax.set_xlabel("y [m] (starboard)")
-    ax.set_ylabel("z [m] (down)")
-    ax.set_title(f"wake 0.1 L behind the tail (x = {x_tail - 0.1 * L:.3g} m),\narrows: cross-flow (v, w)",
-                 fontsize=10)
+    for col, (values, label, cmap) in enumerate(((ux[keep], "axial water speed / U", "viridis"),
+                                                 (numpy.hypot(dv, dw)[keep], "|cross-flow − onset's| / U", "magma"))):
+        ax = fig.add_subplot(grid[2, col])
+        tc = ax.tricontourf(y[keep], z[keep], values, levels=20, cmap=cmap)
+        fig.colorbar(tc, ax=ax, shrink=0.9, label=label)
+        if col == 1:
+            ax.quiver(y[idx], z[idx], dv[idx], dw[idx], color="white", scale=1.0, width=0.004)
+        ax.set_aspect("equal")
+        ax.invert_yaxis()
+        ax.set_xlabel("y [m] (starboard)")
+        ax.set_ylabel("z [m] (down)")
+        ax.set_title(f"wake at x = {x_plane:.3g} m (0.1 L behind the tail)" if col == 0 else
+                     "cross-flow less the onset's (arrows)", fontsize=10)
     drift = float(cond.get("drift_deg", 0) or 0)
     fig.suptitle(f"{os.path.basename(case)}: OpenFOAM, time {t}, U = {U:g} m/s, drift {drift:g}°")
     fig.tight_layout()
-    fig.savefig(a.out, dpi=120)
+    fig.savefig(a.out, dpi=100)
     print(f"foam_flow.py: wrote {a.out} ({len(P)} surface samples, {len(W)} wake samples)")
 
 
