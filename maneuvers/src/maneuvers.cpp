@@ -174,6 +174,21 @@ void detail::steadyTurnMetrics(const std::vector<eom::Sample>& S, std::size_t be
   m.steadyPitch = meanOf(S, w, ix::theta);
 }
 
+namespace {
+
+// A maneuver's run from straight-ahead flight at U0 over the approach and the duration, with its
+// failure and loss of control as warnings.
+void simulateManeuver(const eom::VehicleModel& model, Controller& ctl, const ManeuverOptions& o,
+                      const eom::SensitivityOptions* sensitivity, ManeuverResult& res) {
+  res.simulation = eom::simulate(model, ctl, eom::straightAhead(o.speed), 0.0, o.approachTime + o.duration,
+                                 o.sampleInterval, o.integrator, sensitivity);
+  if (!res.simulation.status.ok()) res.warnings.push_back(res.simulation.status.message);
+  res.lossOfControl = lossOfControl(res.simulation, model.length(), o.envelope);
+  if (res.lossOfControl.lost) res.warnings.push_back("loss of control: " + res.lossOfControl.what);
+}
+
+}  // namespace
+
 TurningCircleResult turningCircle(const eom::VehicleModel& model, double rudder, const ManeuverOptions& o) {
   return detail::turningCircle(model, rudder, o, nullptr);
 }
@@ -186,11 +201,7 @@ TurningCircleResult detail::turningCircle(const eom::VehicleModel& model, double
   if (std::abs(rudder) > model.maxRudder())
     res.warnings.push_back("rudder angle exceeds the vehicle's limit and is saturated");
   TurnController ctl(model, o, rudder, 0.0);
-  res.simulation = eom::simulate(model, ctl, eom::straightAhead(o.speed), 0.0, o.approachTime + o.duration,
-                                 o.sampleInterval, o.integrator, sensitivity);
-  if (!res.simulation.status.ok()) res.warnings.push_back(res.simulation.status.message);
-  res.lossOfControl = lossOfControl(res.simulation, model.length(), o.envelope);
-  if (res.lossOfControl.lost) res.warnings.push_back("loss of control: " + res.lossOfControl.what);
+  simulateManeuver(model, ctl, o, sensitivity, res);
   auto& m = res.metrics;
   m.rudder = rudder;
   const auto& S = res.simulation.samples;
@@ -307,11 +318,7 @@ ZigzagResult detail::zigzag(const eom::VehicleModel& model, ZigzagPlane plane, d
     throw std::invalid_argument("stern planes: the vehicle has none");
   ZigzagController ctl(model, o, plane, deflection, switchAngle, executes);
   ZigzagResult res;
-  res.simulation = eom::simulate(model, ctl, eom::straightAhead(o.speed), 0.0, o.approachTime + o.duration,
-                                 o.sampleInterval, o.integrator, sensitivity);
-  if (!res.simulation.status.ok()) res.warnings.push_back(res.simulation.status.message);
-  res.lossOfControl = lossOfControl(res.simulation, model.length(), o.envelope);
-  if (res.lossOfControl.lost) res.warnings.push_back("loss of control: " + res.lossOfControl.what);
+  simulateManeuver(model, ctl, o, sensitivity, res);
   auto& m = res.metrics;
   m.plane = plane;
   m.deflection = deflection;

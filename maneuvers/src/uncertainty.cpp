@@ -182,10 +182,9 @@ UncertaintyResult propagateUncertainty(const co::CoefficientSet& set, const co::
     }
     return out;
   };
-  r.nominal = evaluate(set, nullptr);
+  r.nominal = evaluate(set, &r.nominalTrack);
   {
     const eom::VehicleModel model(set);
-    r.nominalTrack = trackOf(turningCircle(model, o.rudder, o.maneuver).simulation, o.trackInterval);
     // The sensitivities at the nominal values, with respect to every uncertain coefficient.
     const auto t0 = std::chrono::steady_clock::now();
     r.turnSensitivities = turningCircleSensitivities(model, o.rudder, o.maneuver, d.keys);
