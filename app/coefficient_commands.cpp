@@ -128,9 +128,10 @@ void addFit(CLI::App& app, Commands& commands) {
 void addCoefficients(CLI::App& app, Commands& commands) {
   struct Args {
     std::string vehicle, db, out;
-    int panels = 4000;
+    int panels = 0;
     std::vector<std::string> without;
     std::string deflection = "linearised", wake = "body";
+    std::vector<std::int64_t> campaigns;
   };
   auto a = std::make_shared<Args>();
   auto* sub = app.add_subcommand(
@@ -142,21 +143,25 @@ void addCoefficients(CLI::App& app, Commands& commands) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--out", a->out, "coefficient-set JSON file to write")->required();
-  sub->add_option("--panels", a->panels, "panel count the runs were made with")
-      ->check(PanelCount)
-      ->capture_default_str();
+  sub->add_option("--panels", a->panels,
+                  "panel count the runs were made with (default: the file's [mesh], as manta captive)")
+      ->check(PanelCount);
   addWithout(sub, a->without);
   sub->add_option("--deflection", a->deflection,
                   "control deflections the runs were made with (manta captive --deflection)")
       ->check(CLI::IsMember(enumNames(cfd::kDeflectionModelNames)));
   sub->add_option("--wake", a->wake, "trailing-edge wakes the runs were made with (manta captive --wake)")
       ->check(CLI::IsMember(enumNames(cfd::kWakeModelNames)));
+  sub->add_option("--campaign", a->campaigns,
+                  "further campaigns of the same vehicle in the database (e.g. OpenFOAM runs, manta db check lists "
+                  "them): their fitted linear terms replace the panel solver's, in the order given")
+      ->check(CLI::PositiveNumber);
   commands.push_back(
       {sub, [a] {
          const cfd::VehicleFile vf = cfd::readVehicleFile(a->vehicle);
          pipeline::requireUndeflected(a->vehicle, vf);
          cfd::PanelCaptiveOptions opt;
-         opt.mesh = cfd::MeshOptions::forPanelCount(vf.vehicle, a->panels);
+         opt.mesh = a->panels > 0 ? cfd::MeshOptions::forPanelCount(vf.vehicle, a->panels) : vf.mesh;
          cfd::switchOffCorrections(opt, a->without);
          opt.deflection = *enumFromName(cfd::kDeflectionModelNames, a->deflection);
          opt.wake = *enumFromName(cfd::kWakeModelNames, a->wake);
@@ -166,9 +171,11 @@ void addCoefficients(CLI::App& app, Commands& commands) {
          const auto campaign = store.campaign;
          const co::CaptiveTable table{a->db, db.runs(campaign), {}};
          if (table.runs.empty())
-           throw manta::InputError(a->db, "runs",
-                                   "no runs of " + a->vehicle + " with these solver settings (--panels " +
-                                       std::to_string(a->panels) + "); run manta captive --db or manta run first");
+           throw manta::InputError(
+               a->db, "runs",
+               "no runs of " + a->vehicle + " with these solver settings (--panels " +
+                   (a->panels > 0 ? std::to_string(a->panels) : std::string("of the file's [mesh]")) +
+                   "); run manta captive --db or manta run first");
          co::ExtractionOptions eo;
          eo.length = vf.reference.length;
          const auto fitted = co::extractCoefficients(table, eo);
@@ -176,7 +183,8 @@ void addCoefficients(CLI::App& app, Commands& commands) {
          // Added masses (and the steady-roll runs) from the database when stored there.
          auto solver = pipeline::storedSolver(cfd::makePanelCaptiveSolver(vf.vehicle, opt, vf.reference), store);
          const int panels = solver->size();
-         const co::CoefficientSet set = pipeline::embeddedCoefficientSet(a->vehicle, vf, fitted, *solver, panels, opt);
+         co::CoefficientSet set = pipeline::embeddedCoefficientSet(a->vehicle, vf, fitted, *solver, panels, opt);
+         if (!a->campaigns.empty()) set = pipeline::withCampaignFits(set, db, a->campaigns, campaign, eo, a->db);
          co::writeCoefficientSet(set, a->out);
          std::cout << fmt::format("wrote {}: {} runs of campaign {} fitted (fit {}), added masses from {} panels\n",
                                   a->out, table.runs.size(), campaign, fitId, panels);

@@ -515,6 +515,81 @@ def coefficient_section(cset, ref, fits):
     return table(["coefficient", "value", "std. error", "reference", "difference", "source"], rows, left=1)
 
 
+# ---- coefficient sets side by side (manta report --compare) ------------------------------------
+
+# The derivatives a maneuvering comparison turns on (sway/yaw, heave/pitch, rotary, control).
+COMPARE_KEYS = ["Yv", "Nv", "Yr", "Nr", "Zw", "Mw", "Zq", "Mq", "Ydr", "Ndr", "Zds", "Mds"]
+
+
+def std_uncertainty(c):
+    """Combined standard uncertainty of a coefficient: the fit's standard error and U_num/2 (U_num is the
+    grid study's 95 % expanded uncertainty, coverage factor 2), added in quadrature; None when neither."""
+    se, un = c.get("stderr"), c.get("u_num")
+    if se is None and un is None:
+        return None
+    return math.hypot(se or 0.0, (un or 0.0) / 2.0)
+
+
+def compare_sets_section(figs, sets, ref):
+    """sets: [(label, set JSON)], the report's own set first. A table of every coefficient any set has, each
+    value with its standard uncertainty and its difference from the reference, and a figure of the key
+    derivatives as ratios to the reference (or to the first set without one)."""
+    keys = sorted(set().union(*(s["coefficients"].keys() for _, s in sets)))
+    headers = ["coefficient"] + [lbl for lbl, _ in sets] + (["reference"] if ref else [])
+    rows = []
+    for k in keys:
+        r = ref["coefficients"].get(k, {}).get("value") if ref else None
+        row = [html.escape(k)]
+        for _, s in sets:
+            c = s["coefficients"].get(k)
+            if c is None:
+                row.append("–")
+                continue
+            u = std_uncertainty(c)
+            cell = fmt(c["value"]) + (f" ± {u:.2g}" if u is not None else "")
+            if r:
+                cell += f" ({100 * (c['value'] - r) / abs(r):+.0f} %)"
+            row.append(cell)
+        if ref:
+            row.append(fmt(r))
+        rows.append(row)
+    text = ["<h2>Coefficient sets side by side</h2>",
+            "<p>Every set on this set's length and origin. Each value ± its standard uncertainty "
+            "u = √(stderr² + (U_num/2)²) where the set records them"
+            + ("; in brackets the difference from the reference, (value − reference) / |reference|" if ref else "")
+            + ".</p>", table(headers, rows)]
+    base = ref if ref else sets[0][1]
+    ks = [k for k in COMPARE_KEYS if base["coefficients"].get(k, {}).get("value")
+          and any(k in s["coefficients"] for _, s in sets)]
+    if ks:
+        fig, ax = plt.subplots(figsize=(9, 4.2))
+        width = 0.8 / len(sets)
+        for i, (lbl, s) in enumerate(sets):
+            xs, ys, es = [], [], []
+            for j, k in enumerate(ks):
+                c = s["coefficients"].get(k)
+                if c is None:
+                    continue
+                b = base["coefficients"][k]["value"]
+                u = std_uncertainty(c)
+                xs.append(j - 0.4 + width * (i + 0.5))
+                ys.append(c["value"] / b)
+                es.append(2 * u / abs(b) if u is not None else 0.0)
+            ax.bar(xs, ys, width=width * 0.9, yerr=es, capsize=2, label=lbl)
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.axhline(0.0, color="0.5", lw=0.5)
+        ax.set_xticks(range(len(ks)))
+        ax.set_xticklabels([k[0] + "′" + k[1:] for k in ks])
+        ax.set_ylabel("value / " + ("reference" if ref else sets[0][0]))
+        ax.legend(fontsize=8)
+        ax.grid(axis="y", alpha=0.3)
+        name = figs.save(fig, "compare_coefficients",
+                         "Key derivatives of each set as a ratio to the " + ("reference" if ref else "first set")
+                         + " (bars: ±2u where the set records an uncertainty).")
+        text.append(figs.img(name))
+    return "\n".join(text)
+
+
 # ---- uncertainty (manta uncertainty) -----------------------------------------------------------
 
 UNC_LABELS = {"tactical_diameter": ("tactical diameter / L", "L"), "advance": ("advance / L", "L"),
@@ -750,6 +825,9 @@ def main():
                 ("max_heel_deg", "max heel [°]")]
         out.append(table(["turn"] + [k[1] for k in keys],
                          [[html.escape(t["label"])] + [fmt(t["metrics"].get(k[0])) for k in keys] for t in turns]))
+    compare_sets = [(c["label"], read_json(path(c["set"]))) for c in rep.get("compare_sets", [])]
+    if compare_sets:
+        out.append(compare_sets_section(figs, [(os.path.basename(rep["set"]), cset)] + compare_sets, ref))
     if compare:
         out.append("<h2>Coefficient sets compared</h2>")
         for name in turn_figures(figs, compare, L, "compare", "Turning circles of different coefficient sets"):

@@ -1031,11 +1031,13 @@ class OpenFoamCaptiveSolver final : public CaptiveSolver {
   }
 
   // Whether a condition runs on the half grid: its grid was mirrored (the half kept) and the flow
-  // is symmetric about the x–z plane (no drift, no rudder, no yaw or roll rate).
+  // is symmetric about the x–z plane (no drift, no rudder) and not rotating. A pitch arm is symmetric
+  // too, but SRFSimpleFoam on the half grid diverged on SUBOFF AFF-8 (floating-point exception after
+  // 8 iterations at R0 = 10 and 12 m, forces growing tenfold per iteration) where the same solver
+  // converged on the whole mirrored grid: rotating runs use the whole grid.
   static bool halfDomain(const fs::path& meshDir, const CaptiveCondition& c) {
-    const Eigen::Vector3d w = c.rotation();
-    return fs::exists(meshDir / "system" / "mirrorMeshDict") && c.drift == 0 && c.rudder == 0 && w.x() == 0 &&
-           w.z() == 0;
+    return fs::exists(meshDir / "system" / "mirrorMeshDict") && c.drift == 0 && c.rudder == 0 &&
+           c.rotation().norm() == 0;
   }
 
   // Whether a surface's grid is meshed on the half and mirrored (OpenFoamOptions::mirror).

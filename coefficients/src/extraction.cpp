@@ -198,11 +198,12 @@ std::vector<FittedCoefficient> jointFit(const CaptiveTable& table, char equation
 
 namespace manta::coefficients {
 
-CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedCoefficient>& fitted,
-                           const Eigen::Matrix<double, 6, 6>& A, const std::string& source) {
-  CoefficientSet s = base;
-  const bool strips = !base.strips.empty();
-  int taken = 0;
+namespace {
+// The fitted catalogue terms into s (quadratic ones skipped over strips); returns the names taken.
+std::vector<std::string> takeFitted(CoefficientSet& s, const std::vector<FittedCoefficient>& fitted,
+                                    const std::string& source) {
+  const bool strips = !s.strips.empty();
+  std::vector<std::string> names;
   for (const auto& c : fitted) {
     if (!findTerm(c.name)) continue;  // fit-only companions (e.g. Ydr|dr|) are not catalogue terms
     if (strips && c.name.find('|') != std::string::npos) continue;
@@ -214,9 +215,47 @@ CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedC
     for (const auto& [other, cov] : c.covariance)
       if (findTerm(other) && !(strips && other.find('|') != std::string::npos)) e.covariance[other] = cov;
     if (!e.covariance.empty()) e.covariance[c.name] = c.standardError * c.standardError;  // round-off below 0
+    e.uNum.reset(), e.uNumMethod.clear();
     if (c.uNum) e.uNum = c.uNum, e.uNumMethod = c.uNumMethod;
-    ++taken;
+    names.push_back(c.name);
   }
+  return names;
+}
+}  // namespace
+
+CoefficientSet overlayFitted(const CoefficientSet& base, const std::vector<FittedCoefficient>& fitted,
+                             const std::string& source, std::vector<std::string>* taken) {
+  CoefficientSet s = base;
+  const auto names = takeFitted(s, fitted, source);
+  // A covariance entry of a base value that was not replaced pairs it with a value it no longer
+  // belongs with: the pairs between the two sources are dropped on both sides.
+  for (auto& [key, c] : s.coefficients) {
+    const bool mine = std::find(names.begin(), names.end(), key) != names.end();
+    std::erase_if(c.covariance, [&](const auto& kv) {
+      const bool other = std::find(names.begin(), names.end(), kv.first) != names.end();
+      return kv.first != key && mine != other;
+    });
+    if (c.covariance.size() == 1) c.covariance.clear();
+  }
+  std::erase_if(s.estimates, [&](const Estimate& e) {
+    const std::string key = e.key.rfind("coefficients.", 0) == 0 ? e.key.substr(13) : e.key;
+    return std::find(names.begin(), names.end(), key) != names.end();
+  });
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  s.description = base.description + " | " + std::to_string(names.size()) + " coefficients from " + source;
+  s.notes.push_back(std::to_string(names.size()) + " coefficients from " + source + " (" + list +
+                    "); the others as in the base (" + base.vehicleName + ")");
+  s.validate();
+  if (taken) *taken = names;
+  return s;
+}
+
+CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedCoefficient>& fitted,
+                           const Eigen::Matrix<double, 6, 6>& A, const std::string& source) {
+  CoefficientSet s = base;
+  const bool strips = !base.strips.empty();
+  int taken = static_cast<int>(takeFitted(s, fitted, source).size());
   // Added masses: X'_i of acceleration j' is −m'_ij (the non-circulatory panel solution).
   for (const auto& [key, i, j] : kAddedMassTerms) {
     if (!findTerm(key)) continue;

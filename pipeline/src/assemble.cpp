@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -9,6 +10,7 @@
 #include "manta/cfd/mesh.hpp"
 #include "manta/cfd/viscous.hpp"
 #include "manta/coefficients/conversions.hpp"
+#include "manta/common/input_error.hpp"
 
 namespace manta::pipeline {
 
@@ -128,6 +130,40 @@ coefficients::CoefficientSet embeddedCoefficientSet(const std::filesystem::path&
            : vehicleFile.filename().string());
   set.vehicleName = vf.vehicle.name + " (manta panel solver)";
   return set;
+}
+
+co::CoefficientSet withCampaignFits(const co::CoefficientSet& set, co::Database& db,
+                                    const std::vector<std::int64_t>& campaigns, std::int64_t baseCampaign,
+                                    const co::ExtractionOptions& options, const std::string& databaseName) {
+  const auto summary = db.summary();
+  auto find = [&](std::int64_t id) -> const co::Database::CampaignSummary* {
+    for (const auto& c : summary.campaigns)
+      if (c.id == id) return &c;
+    return nullptr;
+  };
+  const auto* base = find(baseCampaign);
+  co::CoefficientSet out = set;
+  for (const auto id : campaigns) {
+    const std::string key = fmt::format("campaign {}", id);
+    const auto* c = find(id);
+    if (!c) throw InputError(databaseName, key, "no such campaign (manta db check lists them)");
+    if (base && c->geometryHash != base->geometryHash)
+      throw InputError(databaseName, key,
+                       fmt::format("is of another vehicle file ({}, fingerprint {}) than the panel campaign {}",
+                                   c->vehicle, c->geometryHash.substr(0, 12), baseCampaign));
+    const auto runs = db.runs(id);
+    if (runs.empty()) throw InputError(databaseName, key, "holds no runs");
+    const auto fitted = co::extractCoefficients(co::CaptiveTable{databaseName, runs, {}}, options);
+    if (fitted.empty()) throw InputError(databaseName, key, "its runs determine no coefficient");
+    db.insertFit(id, fitted, "manta coefficients --campaign: seed extraction rules");
+    int size = 0;
+    for (const auto& r : runs) size = std::max(size, r.panels);
+    const std::string solver = c->solver == "openfoam" ? "OpenFOAM RANS" : c->solver;
+    out = co::overlayFitted(out, fitted,
+                            fmt::format("{} campaign {} ({} runs, {} {})", solver, id, runs.size(), size,
+                                        c->solver == "openfoam" ? "cells" : "panels"));
+  }
+  return out;
 }
 
 std::string fitsTable(const std::vector<co::FittedCoefficient>& fitted, const std::filesystem::path& reference,

@@ -83,6 +83,15 @@ ReportSummary makeReport(const ReportOptions& o) {
     co::writeCoefficientSet(r, data / "reference_on_set.json");
     manifest["reference_set"] = fs::absolute(data / "reference_on_set.json").string();
   }
+  // Each --compare set on the set's length and origin too, for the side-by-side coefficient table.
+  for (std::size_t i = 0; i < o.compare.size(); ++i) {
+    const auto c = co::onReference(co::readCoefficientSet(o.compare[i]), set.reference.length, set.reference.lengthName,
+                                   set.reference.originAftOfNose);
+    const fs::path f = data / fmt::format("compare_set_{}.json", i);
+    co::writeCoefficientSet(c, f);
+    manifest["compare_sets"].push_back(
+        {{"label", o.compare[i].filename().string()}, {"set", fs::absolute(f).string()}});
+  }
   const double speed = o.speed > 0 ? o.speed : set.reference.speed;
   auto makeCase = [&](const fs::path& coefficientSet, ManeuverType type, const fs::path& dir) {
     Case c;

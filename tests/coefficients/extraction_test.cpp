@@ -189,6 +189,40 @@ TEST(Extraction, AssembledSetTakesTheFitsAndKeepsTheRest) {
   EXPECT_EQ(s.estimates.size(), base.estimates.size() - 2);  // Xudot and Kpdot were estimates
 }
 
+// Another campaign's fits over a set (e.g. RANS runs of some coefficients over the panel set): the
+// fitted terms and their uncertainty replace the set's, everything else stays, and a covariance that
+// would pair values of the two sources is dropped on both sides.
+TEST(Extraction, OverlaidFitsReplaceOnlyTheirTermsAndTheirCovariances) {
+  CoefficientSet base = readCoefficientSet(std::string(MANTA_SOURCE_DIR) + "/data/vehicles/suboff_roddy1990.json");
+  base.strips.clear();  // quadratic terms taken too
+  ExtractionOptions o;
+  o.length = L;
+  const CoefficientSet panel =
+      assembleSet(base, extractCoefficients(synthetic(1e-4, 7), o), Eigen::Matrix<double, 6, 6>::Zero(), "panel");
+  ASSERT_EQ(panel.coefficients.at("Yv|v|").covariance.count("Yv"), 1u);
+  auto& yvPanel = const_cast<CoefficientSet&>(panel).coefficients.at("Yv");
+  yvPanel.uNum = 1e-3, yvPanel.uNumMethod = "grid study";
+  const std::vector<FittedCoefficient> rans = {
+      {"Yv", -0.0216, 4e-4, 0.99, 7, -0.14, 0.14, "Y' = ...", {{"Yv", 1.6e-7}, {"Ydr|dr|", 1e-9}}, {}, {}},
+      {"Ydr|dr|", 0.002, 1e-4, 1, 5, -0.17, 0.17, "Y' = ...", {}, {}, {}}};
+  std::vector<std::string> taken;
+  const CoefficientSet s = overlayFitted(panel, rans, "OpenFOAM RANS campaign 1", &taken);
+  EXPECT_EQ(taken, std::vector<std::string>{"Yv"});  // Ydr|dr| is a fit-only companion
+  EXPECT_DOUBLE_EQ(s.get("Yv"), -0.0216);
+  const auto& yv = s.coefficients.at("Yv");
+  EXPECT_DOUBLE_EQ(*yv.stderr_, 4e-4);
+  EXPECT_FALSE(yv.uNum.has_value());  // the panel grid study's U_num is not the RANS value's
+  EXPECT_EQ(yv.source.rfind("OpenFOAM RANS campaign 1: Ceres fit", 0), 0u);
+  EXPECT_TRUE(yv.covariance.empty() || yv.covariance.size() == 1);
+  // Y'v|v| stays the panel fit's, without its covariance with the panel Y'v that is gone.
+  EXPECT_DOUBLE_EQ(s.get("Yv|v|"), panel.get("Yv|v|"));
+  EXPECT_TRUE(s.coefficients.at("Yv|v|").covariance.empty());
+  EXPECT_DOUBLE_EQ(s.get("Nv"), panel.get("Nv"));
+  EXPECT_EQ(s.coefficients.at("Nv").covariance, panel.coefficients.at("Nv").covariance);
+  EXPECT_EQ(s.mass.mass, panel.mass.mass);
+  EXPECT_NE(s.notes.back().find("1 coefficients from OpenFOAM RANS campaign 1 (Yv)"), std::string::npos);
+}
+
 // The joint fit of one equation over all its tests gives the test-by-test coefficients on
 // separable data, and recovers the truth from combined runs (drift with rudder) that the
 // test-by-test fits cannot use.

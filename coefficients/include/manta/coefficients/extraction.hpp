@@ -80,6 +80,14 @@ namespace manta::coefficients {
 CoefficientSet assembleSet(const CoefficientSet& base, const std::vector<FittedCoefficient>& fitted,
                            const Eigen::Matrix<double, 6, 6>& addedMassPrime, const std::string& source);
 
+/// `base` with the fitted linear terms of another campaign (e.g. RANS runs of the coefficients it ran)
+/// in place of its own: each taken value with its standard error, covariance and U_num and a source
+/// naming `source`; quadratic terms are skipped when the base carries cross-flow strips (as in
+/// assembleSet); the added masses and everything else stay the base's. `taken` (optional) receives the
+/// names replaced. A note in the set says which values came from where.
+CoefficientSet overlayFitted(const CoefficientSet& base, const std::vector<FittedCoefficient>& fitted,
+                             const std::string& source, std::vector<std::string>* taken = nullptr);
+
 /// The added-mass coefficients a set takes from a 6 × 6 prime added-mass matrix m′: the
 /// coefficient `key` is −m′(i, j) (X′ of acceleration j′ is −m′_ij, the non-circulatory solution).
 struct AddedMassTerm {

@@ -2,6 +2,7 @@
 // people and as JSON for programs.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "manta/cfd/captive.hpp"
 #include "manta/cfd/vehicle_file.hpp"
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/coefficients/database.hpp"
 #include "manta/coefficients/extraction.hpp"
 #include "manta/pipeline/vehicle_properties.hpp"
 
@@ -27,6 +29,16 @@ coefficients::CoefficientSet embeddedCoefficientSet(const std::filesystem::path&
                                                     cfd::CaptiveSolver& solver, int panels,
                                                     const cfd::PanelCaptiveOptions& options,
                                                     VehicleProperties* properties = nullptr);
+
+/// `set` with the fitted linear terms of further campaigns of the same vehicle file in `db` in place of
+/// its own (coefficients::overlayFitted), in the order given: e.g. the panel set with the coefficients
+/// an OpenFOAM campaign ran. Each campaign's fit is stored in the database. A campaign that does not
+/// exist, is of another vehicle file than `baseCampaign` or holds no runs is an InputError naming
+/// `databaseName` and the campaign.
+coefficients::CoefficientSet withCampaignFits(const coefficients::CoefficientSet& set, coefficients::Database& db,
+                                              const std::vector<std::int64_t>& campaigns, std::int64_t baseCampaign,
+                                              const coefficients::ExtractionOptions& options,
+                                              const std::string& databaseName);
 
 /// The fitted coefficients as a table (value, standard error, R², points, range; next to a
 /// reference set converted to `length` when `referenceSet` is not empty).

@@ -15,11 +15,13 @@
 namespace manta::pipeline {
 
 struct ReportOptions {
-  std::filesystem::path input;                 ///< vehicle TOML (runs the pipeline first) or coefficient-set JSON
-  std::filesystem::path outDir;                ///< report.html, figures/, data/
-  std::filesystem::path database;              ///< pipeline runs (vehicle input); default <outDir>/manta.db
-  std::filesystem::path referenceSet;          ///< for the coefficient table; default the vehicle file's reference_set
-  std::vector<std::filesystem::path> compare;  ///< further sets whose turning circles are overlaid
+  std::filesystem::path input;         ///< vehicle TOML (runs the pipeline first) or coefficient-set JSON
+  std::filesystem::path outDir;        ///< report.html, figures/, data/
+  std::filesystem::path database;      ///< pipeline runs (vehicle input); default <outDir>/manta.db
+  std::filesystem::path referenceSet;  ///< for the coefficient table; default the vehicle file's reference_set
+  /// Further sets: their turning circles overlaid, their coefficients side by side with this set and the
+  /// reference on this set's length and origin (e.g. a RANS set against the panel set and a tank set).
+  std::vector<std::filesystem::path> compare;
   std::vector<double> ruddersDeg = {10, 20, 30};  ///< turning-circle rudder angles [deg]
   double speed = 0;                               ///< approach speed [m/s]; 0: the set's reference speed
   int panels = 4000;                              ///< panel count of the pipeline (vehicle input)
