@@ -1,9 +1,14 @@
 // run (the whole pipeline on the embedded solver) and report (HTML with figures): thin wrappers
 // of pipeline::run and pipeline::makeReport.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <limits>
 #include <memory>
 
 #include "commands.hpp"
 #include "manta/common/units.hpp"
+#include "manta/pipeline/design.hpp"
 #include "manta/pipeline/propagation.hpp"
 #include "manta/pipeline/report.hpp"
 #include "manta/pipeline/run.hpp"
@@ -70,7 +75,9 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
     rep->add_option("--reference", a->reference,
                     "reference set for the coefficient table (default: the vehicle file's reference_set)")
         ->check(CLI::ExistingFile);
-    rep->add_option("--compare", a->compare, "further coefficient sets whose turning circles are overlaid")
+    rep->add_option("--compare", a->compare,
+                    "further coefficient sets: turning circles overlaid, coefficients side by side with the set and "
+                    "the reference")
         ->check(CLI::ExistingFile);
     rep->add_option("--rudders", a->rudders, "turning-circle rudder angles [deg]")
         ->check(Finite & CLI::Range(-90.0, 90.0))
@@ -172,6 +179,94 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
                           o.messages = consoleMessages();
                           const auto s = pipeline::propagate(o);
                           return Eigen::Index(s.result.run.failures.size()) == s.result.run.outputs.rows() ? 1 : 0;
+                        }});
+  }
+  {
+    struct Args {
+      std::string vehicle, spec, out;
+      int panels = 4000, sweep = 7, tradeoff = 4, outer = 30, inner = 25;
+      double tolerance = 1e-4, step = 1e-3;
+      bool noPlots = false;
+      std::vector<std::string> without;
+    };
+    auto a = std::make_shared<Args>();
+    auto* des = app.add_subcommand(
+        "design",
+        "appendage sizing: the parameters of a design file that meet its requirements at the least cost "
+        "(the embedded pipeline inside an augmented-Lagrangian optimiser, Ceres)");
+    des->add_option("VEHICLE", a->vehicle, "starting vehicle TOML file")->required()->check(CLI::ExistingFile);
+    des->add_option("--spec", a->spec,
+                    "design file (TOML: [[parameter]], [[requirement]], [objective]; docs/design.md)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    des->add_option("--out", a->out,
+                    "output folder: design.toml, set.json, requirements.csv, history.csv, sweep.csv, "
+                    "tradeoff.csv, summary.json, PNGs")
+        ->required();
+    des->add_option("--panels", a->panels, "target panel count of every evaluation (0: the file's [mesh])")
+        ->check(CLI::Range(0, 100000))
+        ->capture_default_str();
+    des->add_option("--tolerance", a->tolerance, "largest relative violation of a requirement accepted as met")
+        ->check(CLI::Range(1e-9, 0.1))
+        ->capture_default_str();
+    des->add_option("--step", a->step, "forward-difference step, a fraction of each parameter's range")
+        ->check(CLI::Range(1e-6, 0.05))
+        ->capture_default_str();
+    des->add_option("--outer", a->outer, "SQP iterations (cap)")->check(CLI::Range(1, 100))->capture_default_str();
+    des->add_option("--inner", a->inner, "Ceres iterations per model subproblem (cap, ×4)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    des->add_option("--sweep", a->sweep, "sweep points per parameter through the optimum (0: none)")
+        ->check(CLI::Range(0, 100))
+        ->capture_default_str();
+    des->add_option("--tradeoff", a->tradeoff, "re-solves with the most binding bound moved (0: none)")
+        ->check(CLI::Range(0, 50))
+        ->capture_default_str();
+    des->add_flag("--no-plots", a->noPlots, "write the CSV/JSON only");
+    addWithout(des, a->without);
+    commands.push_back({des, [a] {
+                          pipeline::DesignOptions o;
+                          o.vehicleFile = a->vehicle;
+                          o.outDir = a->out;
+                          o.spec = pipeline::readDesignSpec(a->spec);
+                          o.panels = a->panels;
+                          o.feasibilityTolerance = a->tolerance;
+                          o.relativeStep = a->step;
+                          o.maxOuterIterations = a->outer;
+                          o.maxInnerIterations = a->inner;
+                          o.sweepPoints = a->sweep == 1 ? 2 : a->sweep;
+                          o.tradeoffPoints = a->tradeoff;
+                          o.plots = !a->noPlots;
+                          cfd::switchOffCorrections(o.captive, a->without);
+                          o.messages = consoleMessages();
+                          const auto s = pipeline::runDesign(o);
+                          std::string table = fmt::format("{:<44} {:>12} {:>12} {:>10} {:>7}\n", "requirement", "start",
+                                                          "optimum", "margin", "active");
+                          for (std::size_t i = 0; i < o.spec.requirements.size(); ++i) {
+                            const auto& r = o.spec.requirements[i];
+                            const double v = s.optimum.values[i];
+                            double m = std::numeric_limits<double>::infinity();
+                            if (r.min) m = std::min(m, v - *r.min);
+                            if (r.max) m = std::min(m, *r.max - v);
+                            table += fmt::format("{:<44} {:>12.5g} {:>12.5g} {:>10.3g} {:>7}\n", r.label,
+                                                 s.start.values[i], v, m, s.active[i] ? "ACTIVE" : "");
+                          }
+                          for (std::size_t i = 0; i < o.spec.parameters.size(); ++i)
+                            table += fmt::format("parameter {:<34} {:>12.5g} {:>12.5g}\n", o.spec.parameters[i].name,
+                                                 s.start.x[i], s.optimum.x[i]);
+                          table +=
+                              fmt::format("objective {:<34} {:>12.6g} {:>12.6g}\n",
+                                          o.spec.objective.kind == pipeline::DesignObjective::Kind::Minimize
+                                              ? o.spec.objective.quantity.label
+                                              : "margin of requirement " + std::to_string(o.spec.objective.requirement),
+                                          s.start.objective, s.optimum.objective);
+                          std::cout << table
+                                    << fmt::format(
+                                           "{}; {} evaluations ({} served again), {} outer iterations, {:.1f} s; "
+                                           "wrote {} and {}\n",
+                                           s.message, s.evaluations, s.served, s.outerIterations, s.wallTime,
+                                           s.vehicleFile.string(), s.setFile.string());
+                          return s.feasible ? 0 : 2;
                         }});
   }
 }

@@ -9,9 +9,12 @@ add_library(manta_pipeline
   src/report.cpp
   src/vehicle_properties.cpp
   src/uncertainty.cpp
-  src/propagation.cpp)
+  src/propagation.cpp
+  src/design.cpp)
 target_include_directories(manta_pipeline PUBLIC include)
 target_link_libraries(manta_pipeline PUBLIC manta_cfd manta_maneuvers PRIVATE fmt::fmt nlohmann_json::nlohmann_json
-  PkgConfig::TOMLPP)
+  PkgConfig::TOMLPP Ceres::ceres)
 # The report renderer (report/render.py, matplotlib), run from the source tree.
 target_compile_definitions(manta_pipeline PRIVATE MANTA_REPORT_RENDERER="${PROJECT_SOURCE_DIR}/report/render.py")
+# The design plots (report/design_plots.py, matplotlib), run from the source tree.
+target_compile_definitions(manta_pipeline PRIVATE MANTA_DESIGN_PLOTTER="${PROJECT_SOURCE_DIR}/report/design_plots.py")

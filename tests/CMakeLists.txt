@@ -20,7 +20,8 @@ manta_test(eom_test eom/rigid_body_test.cpp eom/hydrostatics_test.cpp eom/vehicl
 target_link_libraries(coefficients_test PRIVATE PkgConfig::SQLITE3)  # the database test edits a file directly
 manta_test(maneuvers_test maneuvers/stability_test.cpp maneuvers/turning_circle_test.cpp
   maneuvers/zigzag_spiral_test.cpp maneuvers/sensitivity_test.cpp maneuvers/uncertainty_test.cpp)
-manta_test(pipeline_test pipeline/pipeline_test.cpp pipeline/vehicle_properties_test.cpp pipeline/uncertainty_test.cpp)
+manta_test(pipeline_test pipeline/pipeline_test.cpp pipeline/vehicle_properties_test.cpp pipeline/uncertainty_test.cpp
+  pipeline/design_test.cpp)
 target_link_libraries(pipeline_test PRIVATE manta_pipeline)
 
 # The CLI: bad input must name the file and key and exit non-zero.
@@ -114,6 +115,17 @@ find_program(MANTA_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT MANTA_SYSTEM_PYTHON)
   find_program(MANTA_SYSTEM_PYTHON python3)
 endif()
+# Issue 18: another campaign's fits over the panel set (as an OpenFOAM campaign's over the panel one):
+# a 1000-panel campaign's Y'v replaces the 1500-panel set's, its mass and added masses stay; a
+# campaign that does not exist is refused by number.
+add_test(NAME cli_coefficients_from_another_campaign COMMAND sh -c "rm -rf camp_aff8 && mkdir camp_aff8 && $<TARGET_FILE:manta> captive ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --panels 1500 --db camp_aff8/manta.db --out camp_aff8/p1500 > /dev/null && $<TARGET_FILE:manta> captive ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --panels 1000 --db camp_aff8/manta.db --out camp_aff8/p1000 > /dev/null && $<TARGET_FILE:manta> coefficients ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --db camp_aff8/manta.db --panels 1500 --out camp_aff8/own.json > /dev/null && $<TARGET_FILE:manta> coefficients ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --db camp_aff8/manta.db --panels 1500 --campaign 2 --out camp_aff8/overlaid.json > /dev/null && $<TARGET_FILE:manta> coefficients ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --db camp_aff8/manta.db --panels 1000 --out camp_aff8/p1000.json > /dev/null && ${MANTA_SYSTEM_PYTHON} -c \"import json,sys; o,v,p=(json.load(open('camp_aff8/'+n+'.json'))['coefficients'] for n in ('own','overlaid','p1000')); assert v['Yv']['value']==p['Yv']['value']!=o['Yv']['value'], 'Yv'; assert v['Yv']['source'].startswith('panel campaign 2 ('), v['Yv']['source']; assert v['Yvdot']['value']==o['Yvdot']['value']!=p['Yvdot']['value'], 'Yvdot'; assert v['Kp']['value']==o['Kp']['value'], 'Kp'\" && ! $<TARGET_FILE:manta> coefficients ${PROJECT_SOURCE_DIR}/data/geometry/suboff_aff8.toml --db camp_aff8/manta.db --panels 1500 --campaign 7 --out camp_aff8/bad.json 2> camp_aff8/bad.log && grep -q 'campaign 7: no such campaign' camp_aff8/bad.log"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli_coefficients_from_another_campaign PROPERTIES FIXTURES_SETUP camp_aff8)
+# The report's sets side by side (manta report --compare): the overlaid set against the panel set and
+# Roddy's, a table row per coefficient and the ratio figure of the key derivatives.
+add_test(NAME report_compares_coefficient_sets COMMAND sh -c "rm -rf report_camp && $<TARGET_FILE:manta> report camp_aff8/overlaid.json --reference ${PROJECT_SOURCE_DIR}/data/vehicles/suboff_roddy1990.json --compare camp_aff8/own.json --rudders 20 --out report_camp > report_camp.log && ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py report_camp vehicle,compare_coefficients,compare_track && grep -q 'Coefficient sets side by side' report_camp/report.html && grep -q 'own.json' report_camp/report.html && grep -c '<tr><td class=\"l\">Ndr</td>' report_camp/report.html | grep -q 2"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(report_compares_coefficient_sets PROPERTIES FIXTURES_REQUIRED camp_aff8)
 set(CHECK_REPORT ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py)
 # From a vehicle file: three meshes give every coefficient its U_num, then the report draws it;
 # the same three stored campaigns give the study again through manta db grid-study.

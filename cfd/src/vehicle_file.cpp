@@ -1,5 +1,6 @@
 #include "manta/cfd/vehicle_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -89,27 +90,41 @@ static VehicleFile parseVehicleDocument(const toml::table& doc, const std::files
       const toml::table* t = (*arr)[i].as_table();
       Table a(t, file, "appendage[" + std::to_string(i) + "]");
       if (!t) a.fail("", "expected a table");
-      a.allowOnly({"name", "root_chord", "tip_chord", "root_radius", "span", "sweep_deg", "root_leading_edge",
+      a.allowOnly({"name", "modify", "root_chord", "tip_chord", "root_radius", "span", "sweep_deg", "root_leading_edge",
                    "roll_deg", "section", "control", "hinge", "cap_tip"});
+      // modify = true: a change to the preset's appendage of this name (only the keys given change),
+      // so that a design or a variant of a preset vehicle is a file of a few lines.
+      const bool modify = a.boolean("modify", false);
       Wing w;
       w.name = a.string("name", "appendage" + std::to_string(i));
       if (!isPartName(w.name)) a.fail("name", "\"" + w.name + "\" is not a part name: " + kPartNameRule);
-      w.rootChord = a.number("root_chord");
-      w.tipChord = a.number("tip_chord", w.rootChord);
-      w.rootRadius = a.number("root_radius", 0.0);
-      w.span = a.number("span");
-      w.sweep = a.number("sweep_deg", 0.0) * kRadPerDeg;
-      w.rootLeadingEdge = a.number("root_leading_edge");
-      w.rollAngle = a.number("roll_deg", 0.0) * kRadPerDeg;
-      try {
-        w.section = sectionFromName(a.string("section", "naca0012"));
-      } catch (const std::invalid_argument& e) {
-        a.fail("section", e.what());
+      auto target = std::find_if(v.wings.begin(), v.wings.end(), [&](const Wing& x) { return x.name == w.name; });
+      if (modify) {
+        if (target == v.wings.end())
+          a.fail("modify",
+                 "no appendage named \"" + w.name + "\" before this table (a preset's or an earlier one) to modify");
+        w = *target;
       }
-      w.control = controlFromString(a, a.string("control", "none"));
-      w.hinge = a.number("hinge", 0.5);
-      w.capTip = a.boolean("cap_tip", true);
-      v.wings.push_back(w);
+      auto number = [&](const char* key, double current) { return modify ? a.number(key, current) : a.number(key); };
+      w.rootChord = number("root_chord", w.rootChord);
+      w.tipChord = a.number("tip_chord", modify ? w.tipChord : w.rootChord);
+      w.rootRadius = a.number("root_radius", modify ? w.rootRadius : 0.0);
+      w.span = number("span", w.span);
+      w.sweep = a.number("sweep_deg", modify ? w.sweep * kDegPerRad : 0.0) * kRadPerDeg;
+      w.rootLeadingEdge = number("root_leading_edge", w.rootLeadingEdge);
+      w.rollAngle = a.number("roll_deg", modify ? w.rollAngle * kDegPerRad : 0.0) * kRadPerDeg;
+      if (!modify || a.has("section")) try {
+          w.section = sectionFromName(a.string("section", "naca0012"));
+        } catch (const std::invalid_argument& e) {
+          a.fail("section", e.what());
+        }
+      if (!modify || a.has("control")) w.control = controlFromString(a, a.string("control", "none"));
+      w.hinge = a.number("hinge", modify ? w.hinge : 0.5);
+      w.capTip = a.boolean("cap_tip", modify ? w.capTip : true);
+      if (modify)
+        *target = w;
+      else
+        v.wings.push_back(w);
     }
   }
 

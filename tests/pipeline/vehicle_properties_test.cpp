@@ -155,3 +155,32 @@ TEST(VehicleProperties, ABaseSetFillsOnlyWhatTheFileLacks) {
 }
 
 }  // namespace
+
+namespace {
+// A preset's appendage changed in the file: only the keys given change (issue 19's design files); a
+// name the preset does not have is refused naming the key.
+TEST(VehicleFile, ModifyChangesOnlyTheGivenKeysOfAPresetAppendage) {
+  const std::string head = "[vehicle]\npreset = \"AFF-8\"\n";
+  const auto base = manta::cfd::parseVehicleFile(head, "aff8.toml");
+  const auto changed = manta::cfd::parseVehicleFile(
+      head + "[[appendage]]\nname = \"upper_rudder\"\nmodify = true\nspan = 0.3\nroot_chord = 0.25\n", "aff8.toml");
+  ASSERT_EQ(changed.vehicle.wings.size(), base.vehicle.wings.size());
+  for (std::size_t i = 0; i < base.vehicle.wings.size(); ++i) {
+    const auto &w0 = base.vehicle.wings[i], &w = changed.vehicle.wings[i];
+    ASSERT_EQ(w.name, w0.name);
+    EXPECT_DOUBLE_EQ(w.span, w.name == "upper_rudder" ? 0.3 : w0.span);
+    EXPECT_DOUBLE_EQ(w.rootChord, w.name == "upper_rudder" ? 0.25 : w0.rootChord);
+    EXPECT_DOUBLE_EQ(w.tipChord, w0.tipChord);
+    EXPECT_DOUBLE_EQ(w.sweep, w0.sweep);
+    EXPECT_DOUBLE_EQ(w.rootLeadingEdge, w0.rootLeadingEdge);
+    EXPECT_EQ(w.control, w0.control);
+    EXPECT_EQ(w.section.type, w0.section.type);
+  }
+  try {
+    manta::cfd::parseVehicleFile(head + "[[appendage]]\nname = \"keel\"\nmodify = true\nspan = 0.3\n", "aff8.toml");
+    FAIL() << "an unknown appendage was modified";
+  } catch (const manta::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("appendage[0].modify"), std::string::npos) << e.what();
+  }
+}
+}  // namespace

@@ -1,0 +1,181 @@
+// Appendage design (issue 19): the optimiser against bisection on the same pipeline, an active and an
+// inactive requirement told apart, an infeasible specification reported as such, the design files.
+#include "manta/pipeline/design.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "manta/cfd/vehicle_file.hpp"
+#include "manta/common/input_error.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using manta::pipeline::DesignOptions;
+using manta::pipeline::DesignSpec;
+
+const fs::path kRemus = fs::path(MANTA_SOURCE_DIR) / "data/geometry/remus100.toml";
+const fs::path kAff8 = fs::path(MANTA_SOURCE_DIR) / "data/geometry/suboff_aff8.toml";
+
+fs::path folder(const std::string& name) {
+  const fs::path d = fs::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+DesignSpec spec(const fs::path& dir, const std::string& text) {
+  const fs::path f = dir / "design.toml";
+  std::ofstream(f) << text;
+  return manta::pipeline::readDesignSpec(f);
+}
+
+// REMUS 100's four fins, their span scaled together.
+const std::string kSpan = R"([[parameter]]
+name = "span"
+paths = ["appendage.upper_rudder.span", "appendage.lower_rudder.span", "appendage.starboard_plane.span", "appendage.port_plane.span"]
+scale = true
+lower = 0.5
+upper = 1.2
+)";
+
+DesignOptions options(const fs::path& dir, const DesignSpec& s) {
+  DesignOptions o;
+  o.vehicleFile = kRemus;
+  o.outDir = dir;
+  o.spec = s;
+  o.panels = 1500;
+  o.sweepPoints = 0;
+  o.tradeoffPoints = 0;
+  o.plots = false;
+  o.feasibilityTolerance = 1e-6;
+  return o;
+}
+
+// The smallest fins with G_h ≥ 0.3 are those where G_h crosses 0.3 (G_h grows with the span there):
+// manta design's answer equals bisection of G_h(span) − 0.3 on the same pipeline, to 2e-4 in the scale
+// (the bisection is carried to 1e-6; the optimiser stops on its model's accuracy and the 1e-6
+// feasibility tolerance).
+TEST(Design, FinSpanForATargetGhEqualsBisection) {
+  const fs::path dir = folder("design_bisection");
+  const auto s =
+      spec(dir, kSpan + "[[requirement]]\nquantity = \"Gh\"\nmin = 0.3\n[objective]\nminimize = \"appendage_area\"\n");
+  const DesignOptions o = options(dir, s);
+  const auto d = manta::pipeline::runDesign(o);
+  ASSERT_TRUE(d.feasible) << d.message;
+  EXPECT_TRUE(d.active[0]);
+  double lo = 0.5, hi = 1.0;
+  const double gLo = manta::pipeline::evaluateDesign(o, {lo}).values[0] - 0.3;
+  const double gHi = manta::pipeline::evaluateDesign(o, {hi}).values[0] - 0.3;
+  ASSERT_LT(gLo, 0);
+  ASSERT_GT(gHi, 0);
+  while (hi - lo > 1e-6) {
+    const double mid = 0.5 * (lo + hi);
+    (manta::pipeline::evaluateDesign(o, {mid}).values[0] < 0.3 ? lo : hi) = mid;
+  }
+  EXPECT_NEAR(d.optimum.x[0], 0.5 * (lo + hi), 2e-4);
+  EXPECT_NEAR(d.optimum.values[0], 0.3, 1e-3);
+  EXPECT_LT(d.optimum.objective, d.start.objective);  // smaller fins than REMUS's own
+  EXPECT_LT(d.evaluations, 60);
+  // The design's vehicle file is a valid vehicle file with the fins at the optimum.
+  const auto vf = manta::cfd::readVehicleFile(d.vehicleFile);
+  const auto base = manta::cfd::readVehicleFile(kRemus);
+  EXPECT_NEAR(vf.vehicle.wings[0].span, base.vehicle.wings[0].span * d.optimum.x[0], 1e-12);
+  EXPECT_TRUE(fs::exists(dir / "requirements.csv") && fs::exists(dir / "history.csv"));
+}
+
+// Two requirements: G_h ≥ 0.3 binds, the fins' tip inside 1.5 hull radii does not.
+TEST(Design, ActiveAndInactiveRequirementsAreToldApart) {
+  const fs::path dir = folder("design_two");
+  const auto s = spec(dir, kSpan +
+                               "[[requirement]]\nquantity = \"Gh\"\nmin = 0.3\n"
+                               "[[requirement]]\nquantity = \"tip_radius_over_hull\"\nmax = 1.5\n"
+                               "[objective]\nminimize = \"wetted_area\"\n");
+  const auto d = manta::pipeline::runDesign(options(dir, s));
+  ASSERT_TRUE(d.feasible) << d.message;
+  ASSERT_EQ(d.active.size(), 2u);
+  EXPECT_TRUE(d.active[0]);
+  EXPECT_FALSE(d.active[1]);
+  EXPECT_LT(d.optimum.values[1], 1.5 - 0.05);
+}
+
+// G_h ≥ 2 is out of reach (G_h < 1 by its definition for damping-dominated boats): reported as
+// infeasible, with the closest reachable value above the start's.
+TEST(Design, InfeasibleRequirementsAreReportedWithTheClosestValues) {
+  const fs::path dir = folder("design_infeasible");
+  const auto s =
+      spec(dir, kSpan + "[[requirement]]\nquantity = \"Gh\"\nmin = 2.0\n[objective]\nminimize = \"appendage_area\"\n");
+  const auto d = manta::pipeline::runDesign(options(dir, s));
+  EXPECT_FALSE(d.feasible);
+  EXPECT_NE(d.message.find("INFEASIBLE"), std::string::npos);
+  EXPECT_GT(d.optimum.values[0], d.start.values[0]);
+  EXPECT_GT(d.optimum.maxViolation, 0.4);
+}
+
+// A preset's fins are changed by modify tables; keep_trailing_edge keeps each fin's trailing edge.
+TEST(Design, PresetAppendagesChangeThroughModifyTablesKeepingTheTrailingEdge) {
+  const fs::path dir = folder("design_text");
+  const auto s = spec(dir, R"([[parameter]]
+name = "chord"
+paths = ["appendage.upper_rudder.chord", "appendage.lower_rudder.chord"]
+scale = true
+lower = 0.5
+upper = 2
+keep_trailing_edge = true
+[[parameter]]
+name = "span"
+paths = ["appendage.upper_rudder.span", "appendage.lower_rudder.span"]
+scale = true
+lower = 0.5
+upper = 2
+keep_trailing_edge = true
+[objective]
+minimize = "appendage_area"
+)");
+  const fs::path f = dir / "vehicle.toml";
+  std::ofstream(f) << manta::pipeline::designVehicleText(kAff8, s, {1.3, 1.2});
+  const auto vf = manta::cfd::readVehicleFile(f);
+  const auto base = manta::cfd::readVehicleFile(kAff8);
+  ASSERT_EQ(vf.vehicle.wings.size(), base.vehicle.wings.size());
+  for (std::size_t i = 0; i < vf.vehicle.wings.size(); ++i) {
+    const auto &w = vf.vehicle.wings[i], &w0 = base.vehicle.wings[i];
+    const bool rudder = w.name == "upper_rudder" || w.name == "lower_rudder";
+    EXPECT_NEAR(w.rootChord, w0.rootChord * (rudder ? 1.3 : 1.0), 1e-12) << w.name;
+    EXPECT_NEAR(w.span, w0.span * (rudder ? 1.2 : 1.0), 1e-12) << w.name;
+    // Trailing edge at the root and at the tip where it was.
+    EXPECT_NEAR(w.rootLeadingEdge + w.rootChord, w0.rootLeadingEdge + w0.rootChord, 1e-12) << w.name;
+    const double te = w.rootLeadingEdge + w.span * std::tan(w.sweep) + w.tipChord;
+    const double te0 = w0.rootLeadingEdge + w0.span * std::tan(w0.sweep) + w0.tipChord;
+    const double tan = (te - w.rootLeadingEdge - w.rootChord) / w.span;
+    const double tan0 = (te0 - w0.rootLeadingEdge - w0.rootChord) / w0.span;
+    EXPECT_NEAR(tan, tan0, 1e-12) << w.name;
+  }
+  // The base set's relative path still resolves from another folder.
+  EXPECT_TRUE(fs::exists(vf.simulation.baseSet));
+}
+
+// Bad design files name the file and the key.
+TEST(Design, BadDesignFilesNameTheKey) {
+  const fs::path dir = folder("design_bad");
+  auto expectKey = [&](const std::string& text, const std::string& key) {
+    try {
+      spec(dir, text);
+      FAIL() << "accepted: " << text;
+    } catch (const manta::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  const std::string obj = "[objective]\nminimize = \"appendage_area\"\n";
+  expectKey("[[parameter]]\npaths = [\"fin.span\"]\nlower = 0\nupper = 1\n" + obj, "parameter[0].paths[0]");
+  expectKey("[[parameter]]\npaths = [\"appendage.a.span\"]\nlower = 1\nupper = 1\n" + obj, "parameter[0].upper");
+  expectKey(kSpan + "[[requirement]]\nquantity = \"Gx\"\nmin = 1\n" + obj, "requirement[0].quantity");
+  expectKey(kSpan + "[[requirement]]\nquantity = \"Gh\"\n" + obj, "requirement[0].min");
+  expectKey(kSpan + "[objective]\nminimize = \"Gh\"\n", "objective.minimize");
+  expectKey(kSpan, "objective");
+}
+
+}  // namespace
