@@ -251,6 +251,9 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
                             table += fmt::format("{:<44} {:>12.5g} {:>12.5g} {:>10.3g} {:>7}\n", r.label,
                                                  s.start.values[i], v, m, s.active[i] ? "ACTIVE" : "");
                           }
+                          for (std::size_t i = 0; i < o.spec.reported.size(); ++i)
+                            table += fmt::format("{:<44} {:>12.5g} {:>12.5g}\n", o.spec.reported[i].label,
+                                                 s.start.reported[i], s.optimum.reported[i]);
                           for (std::size_t i = 0; i < o.spec.parameters.size(); ++i)
                             table += fmt::format("parameter {:<34} {:>12.5g} {:>12.5g}\n", o.spec.parameters[i].name,
                                                  s.start.x[i], s.optimum.x[i]);

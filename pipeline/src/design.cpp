@@ -144,7 +144,7 @@ DesignSpec readDesignSpec(const fs::path& file) {
   const toml::table doc = parseTomlFile(file);
   const std::string f = file.string();
   TomlTable top(&doc, f, "");
-  top.allowOnly({"parameter", "requirement", "objective"});
+  top.allowOnly({"parameter", "requirement", "objective", "report"});
   DesignSpec spec;
   spec.file = file;
   const toml::array* params = doc["parameter"].as_array();
@@ -200,6 +200,14 @@ DesignSpec readDesignSpec(const fs::path& file) {
       if (r.min) r.label += fmt::format(" ≥ {:g}", *r.min);
       if (r.max) r.label += fmt::format(" ≤ {:g}", *r.max);
       spec.requirements.push_back(r);
+    }
+  if (const toml::array* reps = doc["report"].as_array())
+    for (std::size_t i = 0; i < reps->size(); ++i) {
+      const toml::table* raw = (*reps)[i].as_table();
+      TomlTable t(raw, f, fmt::format("report[{}]", i));
+      if (!raw) t.fail("", "expected a table");
+      t.allowOnly({"quantity", "rudder_deg", "switch_deg", "speed", "numerator", "denominator", "appendages"});
+      spec.reported.push_back(readQuantity(t, raw, "quantity"));
     }
   const toml::table* obj = doc["objective"].as_table();
   TomlTable o(obj, f, "objective");
@@ -438,6 +446,7 @@ struct Evaluator {
     e.vehicleFile = vehicle;
     e.setFile = rs.setFile;
     for (const auto& r : o.spec.requirements) e.values.push_back(quantity(r, vf, rs.set));
+    for (const auto& r : o.spec.reported) e.reported.push_back(quantity(r, vf, rs.set));
     for (std::size_t i = 0; i < e.values.size(); ++i)
       e.maxViolation = std::max(e.maxViolation, relativeViolation(o.spec.requirements[i], e.values[i]));
     if (o.spec.objective.kind == DesignObjective::Kind::Minimize)
@@ -517,35 +526,39 @@ Point pointAt(Evaluator& eval, const DesignSpec& spec, const std::vector<double>
   return p;
 }
 
-// The SQP step's quadratic model as least squares for Ceres: min ½|Lᵀd + L⁻¹∇F|² (= ∇Fᵀd + ½dᵀBd + const,
-// B = L Lᵀ) subject to G + J d ≤ 0 within the box, by the augmented Lagrangian with the predicted active
-// set as equalities (Nocedal & Wright §17.4, eq. 17.65–17.66). The model costs nothing to evaluate, so the
-// subproblem is solved tightly.
+// The SQP step: min ∇Fᵀd + ½dᵀBd subject to G + J d ≤ r, d in the box ∩ trust region, where r is the least
+// violation the linearised requirements allow within the region (zero when they can be met): the
+// relaxation of Byrd and Omojokun (Nocedal & Wright §18.5, eq. 18.47), so that the subproblem is always
+// feasible and its multipliers stay bounded. Both phases as least squares for Ceres: the least violation
+// min ½Σ max(0, Gₖ + Jₖd)², then the quadratic ½|Lᵀd + L⁻¹∇F|² (B = L Lᵀ) with the constraints by the
+// augmented Lagrangian and the predicted active set as equalities (N&W §17.4, eq. 17.65–17.66). The
+// model costs nothing to evaluate, so it is solved tightly.
 class ModelCost final : public ceres::CostFunction {
  public:
   ModelCost(const Eigen::MatrixXd& Lt, const Eigen::VectorXd& c, const Eigen::VectorXd& G, const Eigen::MatrixXd& J,
             const Eigen::VectorXd& lambda, const std::vector<bool>& active, double mu)
       : Lt_(Lt), c_(c), G_(G), J_(J), lambda_(lambda), active_(active), mu_(mu) {
     set_num_residuals(static_cast<int>(Lt.rows() + G.size()));
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(Lt.cols()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(J.cols()));
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const int n = static_cast<int>(Lt_.cols()), m = static_cast<int>(G_.size());
+    const int n = static_cast<int>(J_.cols()), q = static_cast<int>(Lt_.rows()), m = static_cast<int>(G_.size());
     const Eigen::Map<const Eigen::VectorXd> d(parameters[0], n);
-    Eigen::Map<Eigen::VectorXd> r(residuals, n + m);
-    r.head(n) = Lt_ * d + c_;
+    Eigen::Map<Eigen::VectorXd> r(residuals, q + m);
+    if (q > 0) r.head(q) = Lt_ * d + c_;
     const double sq = std::sqrt(mu_);
     std::vector<bool> on(m);
     for (int k = 0; k < m; ++k) {
       const double t = G_[k] + J_.row(k).dot(d) + lambda_[k] / mu_;
       on[k] = active_[k] || t > 0;
-      r[n + k] = on[k] ? sq * t : 0.0;
+      r[q + k] = on[k] ? sq * t : 0.0;
     }
     if (jacobians && jacobians[0]) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jac(jacobians[0], n + m, n);
-      Jac.topRows(n) = Lt_;
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jac(jacobians[0], q + m, n);
+      Jac.setZero();
+      if (q > 0) Jac.topRows(q) = Lt_;
       for (int k = 0; k < m; ++k)
-        Jac.row(n + k) = on[k] ? Eigen::VectorXd(sq * J_.row(k).transpose()) : Eigen::VectorXd::Zero(n);
+        if (on[k]) Jac.row(q + k) = sq * J_.row(k);
     }
     return true;
   }
@@ -561,25 +574,30 @@ class ModelCost final : public ceres::CostFunction {
 
 struct ModelStep {
   Eigen::VectorXd d, lambda;
+  double relaxation = 0;  ///< largest r: > 0 where the linearised requirements cannot be met in the region
 };
 
-ModelStep solveModel(const Point& p, const Eigen::MatrixXd& B, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
-                     int maxIterations) {
-  const int n = static_cast<int>(lo.size()), m = static_cast<int>(p.G.size());
-  const Eigen::LLT<Eigen::MatrixXd> llt(B);
-  const Eigen::MatrixXd L = llt.matrixL();
-  const Eigen::MatrixXd Lt = L.transpose();
-  const Eigen::VectorXd c = L.triangularView<Eigen::Lower>().solve(p.gradF);
-  ModelStep s;
-  s.d = Eigen::VectorXd::Zero(n);
-  s.lambda = Eigen::VectorXd::Zero(m);
-  double mu = 10, previous = std::numeric_limits<double>::infinity();
-  for (int outer = 0; outer < 60; ++outer) {
-    std::vector<bool> active(m);
-    for (int k = 0; k < m; ++k) active[k] = s.lambda[k] + mu * (p.G[k] + p.J.row(k).dot(s.d)) > 0;
+// min over the box of ½|Lᵀd + c|² + the AL of G + J d ≤ 0 (no quadratic: Lt with no rows, the least violation).
+Eigen::VectorXd boxedAugmentedLagrangian(const Eigen::MatrixXd& Lt, const Eigen::VectorXd& c, const Eigen::VectorXd& G,
+                                         const Eigen::MatrixXd& J, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                                         int maxIterations, Eigen::VectorXd* multipliers) {
+  const int n = static_cast<int>(lo.size()), m = static_cast<int>(G.size());
+  std::vector<double> d(n, 0.0);
+  for (int j = 0; j < n; ++j) d[j] = std::clamp(0.0, lo[j], hi[j]);
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(m);
+  const bool phase1 = Lt.rows() == 0;  // least violation: a plain penalty, no multipliers
+  double mu = phase1 ? 1.0 : 10.0, previous = std::numeric_limits<double>::infinity();
+  auto linearised = [&](int k) {
+    double g = G[k];
+    for (int j = 0; j < n; ++j) g += J(k, j) * d[j];
+    return g;
+  };
+  for (int outer = 0; outer < (phase1 ? 1 : 60); ++outer) {
+    std::vector<bool> active(m, false);
+    if (!phase1)
+      for (int k = 0; k < m; ++k) active[k] = lambda[k] + mu * linearised(k) > 0;
     ceres::Problem problem;
-    std::vector<double> d(s.d.data(), s.d.data() + n);
-    problem.AddResidualBlock(new ModelCost(Lt, c, p.G, p.J, s.lambda, active, mu), nullptr, d.data());
+    problem.AddResidualBlock(new ModelCost(Lt, c, G, J, lambda, active, mu), nullptr, d.data());
     for (int j = 0; j < n; ++j) {
       problem.SetParameterLowerBound(d.data(), j, lo[j]);
       problem.SetParameterUpperBound(d.data(), j, hi[j]);
@@ -587,26 +605,49 @@ ModelStep solveModel(const Point& p, const Eigen::MatrixXd& B, const Eigen::Vect
     ceres::Solver::Options so;
     so.max_num_iterations = maxIterations;
     so.linear_solver_type = ceres::DENSE_QR;
-    so.function_tolerance = 1e-14;
-    so.parameter_tolerance = 1e-12;
-    so.gradient_tolerance = 1e-14;
+    so.function_tolerance = 1e-15;
+    so.parameter_tolerance = 1e-14;
+    so.gradient_tolerance = 1e-16;
     so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
-    s.d = Eigen::Map<Eigen::VectorXd>(d.data(), n);
+    if (phase1) break;
     double violation = 0;
     bool settled = true;
     for (int k = 0; k < m; ++k) {
-      const double t = p.G[k] + p.J.row(k).dot(s.d);
-      violation = std::max(violation, t);
-      const double updated = std::max(0.0, s.lambda[k] + mu * t);
-      if (std::abs(updated - s.lambda[k]) > 1e-9 * std::max(1.0, updated)) settled = false;
-      s.lambda[k] = updated;
+      const double g = linearised(k);
+      violation = std::max(violation, g);
+      const double updated = std::max(0.0, lambda[k] + mu * g);
+      if (std::abs(updated - lambda[k]) > 1e-10 * std::max(1.0, updated)) settled = false;
+      lambda[k] = updated;
     }
-    if (m == 0 || (violation <= 1e-10 && settled)) break;
-    if (violation > 0.25 * previous) mu = std::min(mu * 10, 1e12);  // linearisation out of reach: least violation
+    if (m == 0 || (violation <= 1e-12 && settled)) break;
+    if (violation > 0.25 * previous) mu = std::min(mu * 10, 1e12);
     previous = violation;
   }
+  if (multipliers) *multipliers = lambda;
+  return Eigen::Map<const Eigen::VectorXd>(d.data(), n);
+}
+
+ModelStep solveModel(const Point& p, const Eigen::MatrixXd& B, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                     int maxIterations) {
+  const int n = static_cast<int>(lo.size()), m = static_cast<int>(p.G.size());
+  ModelStep s;
+  // Phase 1: the least violation the region allows; the requirements relaxed by it.
+  Eigen::VectorXd relax = Eigen::VectorXd::Zero(m);
+  if (m > 0) {
+    const Eigen::VectorXd d1 =
+        boxedAugmentedLagrangian(Eigen::MatrixXd(0, n), Eigen::VectorXd(0), p.G, p.J, lo, hi, maxIterations, nullptr);
+    for (int k = 0; k < m; ++k) relax[k] = std::max(0.0, p.G[k] + p.J.row(k).dot(d1));
+    s.relaxation = relax.maxCoeff();
+    // A relaxed bound slightly looser than reached, so that phase 2 stays feasible to round-off.
+    for (int k = 0; k < m; ++k)
+      if (relax[k] > 0) relax[k] = relax[k] * (1 + 1e-6) + 1e-12;
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(B);
+  const Eigen::MatrixXd L = llt.matrixL();
+  const Eigen::VectorXd c = L.triangularView<Eigen::Lower>().solve(p.gradF);
+  s.d = boxedAugmentedLagrangian(L.transpose(), c, p.G - relax, p.J, lo, hi, maxIterations, &s.lambda);
   return s;
 }
 
@@ -632,20 +673,23 @@ Solution solve(Evaluator& eval, const DesignSpec& spec, const DesignOptions& o, 
   double radius = 0.3, rho = 1.0;
   Solution s;
   s.lambda = Eigen::VectorXd::Zero(m);
+  double rhoUsed = rho;  // the penalty of the current step: its model and both merits use it
   auto merit = [&](double F, const Eigen::VectorXd& G) {
     double v = F;
-    for (int k = 0; k < G.size(); ++k) v += rho * std::max(0.0, G[k]);
+    for (int k = 0; k < G.size(); ++k) v += rhoUsed * std::max(0.0, G[k]);
     return v;
   };
   for (s.iterations = 1; s.iterations <= o.maxOuterIterations; ++s.iterations) {
     Eigen::VectorXd lo(n), hi(n);
     for (int j = 0; j < n; ++j) lo[j] = std::max(-radius, -P.u[j]), hi[j] = std::min(radius, 1.0 - P.u[j]);
     const ModelStep step = solveModel(P, B, lo, hi, o.maxInnerIterations * 4);
-    if (m > 0) rho = std::max(rho, 1.1 * step.lambda.lpNorm<Eigen::Infinity>() + 1e-3);  // ρ > ‖λ‖∞ (N&W eq. 18.49)
+    // The penalty: above the multipliers, which an exact penalty needs (ρ > ‖λ‖∞, N&W Theorem 17.3).
+    if (m > 0) rho = std::max(rho, 1.1 * step.lambda.lpNorm<Eigen::Infinity>() + 1e-3);
+    rhoUsed = rho;
     const Eigen::VectorXd& d = step.d;
     const double modelAt = P.F + P.gradF.dot(d) + 0.5 * d.dot(B * d) + [&] {
       double v = 0;
-      for (int k = 0; k < m; ++k) v += rho * std::max(0.0, P.G[k] + P.J.row(k).dot(d));
+      for (int k = 0; k < m; ++k) v += rhoUsed * std::max(0.0, P.G[k] + P.J.row(k).dot(d));
       return v;
     }();
     const double predicted = merit(P.F, P.G) - modelAt, stepSize = d.lpNorm<Eigen::Infinity>();
@@ -811,6 +855,14 @@ DesignSummary runDesign(const DesignOptions& o) {
                    {"active", static_cast<bool>(out.active[i])},
                    {"met", met}});
     }
+    nlohmann::json rep = nlohmann::json::array();
+    for (std::size_t i = 0; i < o.spec.reported.size(); ++i) {
+      const auto& r = o.spec.reported[i];
+      csv += fmt::format("\"{}\",{},,,{:.8g},{:.8g},,reported,\n", r.label,
+                         std::string(enumName(kQuantityNames, r.quantity)), out.start.reported[i],
+                         out.optimum.reported[i]);
+      rep.push_back({{"quantity", r.label}, {"start", out.start.reported[i]}, {"optimum", out.optimum.reported[i]}});
+    }
     manta::writeFileAtomic(o.outDir / "requirements.csv", csv);
     nlohmann::json summary{
         {"feasible", out.feasible},
@@ -824,7 +876,7 @@ DesignSummary runDesign(const DesignOptions& o) {
           {"start", out.start.objective},
           {"optimum", out.optimum.objective}}},
         {"parameters", nlohmann::json::array()},
-        {"requirements", j}};
+        {"requirements", j}, {"reported", rep}};
     for (std::size_t i = 0; i < o.spec.parameters.size(); ++i)
       summary["parameters"].push_back({{"name", o.spec.parameters[i].name},
                                        {"start", out.start.x[i]},

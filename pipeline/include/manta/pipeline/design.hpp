@@ -73,6 +73,9 @@ struct DesignSpec {
   std::vector<DesignParameter> parameters;
   std::vector<DesignRequirement> requirements;
   DesignObjective objective;
+  /// [[report]] quantities: computed at every evaluation and reported, never constrained (e.g. the
+  /// resistance at a speed, what the design costs).
+  std::vector<DesignRequirement> reported;
 };
 
 /// Reads a design file; every error names the file and the key (InputError).
@@ -96,7 +99,8 @@ struct DesignOptions {
 
 struct DesignEvaluation {
   std::vector<double> x;
-  std::vector<double> values;  ///< each requirement's quantity
+  std::vector<double> values;    ///< each requirement's quantity
+  std::vector<double> reported;  ///< each [[report]] quantity
   double objective = 0;
   double maxViolation = 0;  ///< largest relative violation (0: every requirement met)
   std::filesystem::path vehicleFile, setFile;
