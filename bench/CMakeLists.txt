@@ -17,3 +17,8 @@ target_link_libraries(manta_high_resolution PRIVATE manta_cfd)
 # The C++ half of bench/python_overhead.py (a loop of turning circles).
 add_executable(manta_turn_loop turn_loop.cpp)
 target_link_libraries(manta_turn_loop PRIVATE manta_maneuvers)
+
+# One design evaluation on a new geometry (issue 19: at most 10 s on 2 cores).
+add_executable(manta_design_bench design_bench.cpp)
+target_link_libraries(manta_design_bench PRIVATE manta_pipeline benchmark::benchmark)
+target_compile_definitions(manta_design_bench PRIVATE MANTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -700,7 +700,19 @@ Solution solve(Evaluator& eval, const DesignSpec& spec, const DesignOptions& o, 
     }
     std::vector<double> u(n);
     for (int j = 0; j < n; ++j) u[j] = std::clamp(P.u[j] + d[j], 0.0, 1.0);
-    const Point Q = pointAt(eval, spec, u, f0, h, false);
+    // A geometry the pipeline cannot build or run (a fin tip inside the hull, a failed turn) is a
+    // rejected step: the region shrinks away from it.
+    Point Q;
+    try {
+      Q = pointAt(eval, spec, u, f0, h, false);
+    } catch (const std::exception& e) {
+      notify(say, MessageLevel::Warning,
+             fmt::format("  SQP iteration {}: step {:.3g} rejected, the trial design failed: {}\n", s.iterations,
+                         stepSize, e.what()));
+      radius = 0.25 * stepSize;
+      if (radius < 1e-7) break;
+      continue;
+    }
     const double actual = merit(P.F, P.G) - merit(Q.F, Q.G), ratio = actual / predicted;
     notify(say, MessageLevel::Info,
            fmt::format("  SQP iteration {}: step {:.3g} (trust radius {:.3g}), merit {:.6g} → {:.6g} (ratio {:.2f}), "
@@ -708,7 +720,15 @@ Solution solve(Evaluator& eval, const DesignSpec& spec, const DesignOptions& o, 
                        s.iterations, stepSize, radius, merit(P.F, P.G), merit(Q.F, Q.G), ratio, Q.violation,
                        ratio >= 0.1 ? "" : ", rejected"));
     if (ratio >= 0.1) {
-      const Point N = pointAt(eval, spec, u, f0, h, true);
+      Point N;
+      try {
+        N = pointAt(eval, spec, u, f0, h, true);
+      } catch (const std::exception& e) {  // a difference step failed: treat the step as rejected
+        notify(say, MessageLevel::Warning, fmt::format("  gradient at the accepted point failed: {}\n", e.what()));
+        radius = 0.25 * stepSize;
+        if (radius < 1e-7) break;
+        continue;
+      }
       // Damped BFGS on the Lagrangian's gradient with the step's multipliers.
       const Eigen::VectorXd sv = d;
       Eigen::VectorXd y = (N.gradF - P.gradF) +
@@ -876,7 +896,8 @@ DesignSummary runDesign(const DesignOptions& o) {
           {"start", out.start.objective},
           {"optimum", out.optimum.objective}}},
         {"parameters", nlohmann::json::array()},
-        {"requirements", j}, {"reported", rep}};
+        {"requirements", j},
+        {"reported", rep}};
     for (std::size_t i = 0; i < o.spec.parameters.size(); ++i)
       summary["parameters"].push_back({{"name", o.spec.parameters[i].name},
                                        {"start", out.start.x[i]},
@@ -914,7 +935,11 @@ DesignSummary runDesign(const DesignOptions& o) {
       for (double uj : us) {
         std::vector<double> v = s.u;
         v[j] = uj;
-        csv += o.spec.parameters[j].name + "," + csvRow(eval(toX(o.spec, v))) + "\n";
+        try {
+          csv += o.spec.parameters[j].name + "," + csvRow(eval(toX(o.spec, v))) + "\n";
+        } catch (const std::exception& e) {  // an invalid geometry in the sweep: a gap in the curve
+          notify(say, MessageLevel::Warning, fmt::format("  sweep point left out: {}\n", e.what()));
+        }
       }
     }
     manta::writeFileAtomic(o.outDir / "sweep.csv", csv);
@@ -941,11 +966,16 @@ DesignSummary runDesign(const DesignOptions& o) {
         DesignOptions om = o;
         om.spec = moved;
         Evaluator ev{om, {}, {}, 0};
-        const Solution st = solve(ev, moved, om, s.u, {});
-        const auto& e = ev(toX(moved, st.u));
-        csv += fmt::format("{:.8g},{:.8g},{},{}\n", b, e.objective, st.feasible ? 1 : 0, csvRow(e));
-        notify(say, MessageLevel::Info,
-               fmt::format("  bound {:.4g}: objective {:.6g}{}\n", b, e.objective, st.feasible ? "" : " (infeasible)"));
+        try {
+          const Solution st = solve(ev, moved, om, s.u, {});
+          const auto& e = ev(toX(moved, st.u));
+          csv += fmt::format("{:.8g},{:.8g},{},{}\n", b, e.objective, st.feasible ? 1 : 0, csvRow(e));
+          notify(
+              say, MessageLevel::Info,
+              fmt::format("  bound {:.4g}: objective {:.6g}{}\n", b, e.objective, st.feasible ? "" : " (infeasible)"));
+        } catch (const std::exception& e) {
+          notify(say, MessageLevel::Warning, fmt::format("  bound {:.4g} left out: {}\n", b, e.what()));
+        }
       }
       manta::writeFileAtomic(o.outDir / "tradeoff.csv", csv);
     }
