@@ -186,7 +186,7 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
       std::string vehicle, spec, out;
       int panels = 4000, sweep = 7, tradeoff = 4, outer = 30, inner = 25;
       double tolerance = 1e-4, step = 1e-3;
-      bool noPlots = false;
+      bool noPlots = false, report = false;
       std::vector<std::string> without;
     };
     auto a = std::make_shared<Args>();
@@ -223,6 +223,9 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
         ->check(CLI::Range(0, 50))
         ->capture_default_str();
     des->add_flag("--no-plots", a->noPlots, "write the CSV/JSON only");
+    des->add_flag("--report", a->report,
+                  "also manta report the designed vehicle into OUT/report against the start (turns, stability, "
+                  "coefficients)");
     addWithout(des, a->without);
     commands.push_back({des, [a] {
                           pipeline::DesignOptions o;
@@ -237,6 +240,7 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
                           o.sweepPoints = a->sweep == 1 ? 2 : a->sweep;
                           o.tradeoffPoints = a->tradeoff;
                           o.plots = !a->noPlots;
+                          o.report = a->report;
                           cfd::switchOffCorrections(o.captive, a->without);
                           o.messages = consoleMessages();
                           const auto s = pipeline::runDesign(o);

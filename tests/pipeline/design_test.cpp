@@ -116,6 +116,29 @@ TEST(Design, InfeasibleRequirementsAreReportedWithTheClosestValues) {
   EXPECT_GT(d.optimum.maxViolation, 0.4);
 }
 
+// Maximising G_h's margin under a wetted-area cap: G_h grows with the span here, so the optimum is the
+// span whose wetted area is the cap, REMUS's own fins (scale 1, where the cap is set), with the cap active.
+// With report on, the designed vehicle's report and the overlaid three views are written.
+TEST(Design, MaximisedMarginStopsAtTheBindingCap) {
+  const fs::path dir = folder("design_margin");
+  const auto s = spec(dir, kSpan +
+                               "[[requirement]]\nquantity = \"Gh\"\nmin = 0.3\n"
+                               "[[requirement]]\nquantity = \"wetted_area\"\nmax = 0.05380748\n"
+                               "[objective]\nmaximize_margin = 0\n");
+  DesignOptions o = options(dir, s);
+  o.report = true;
+  o.plots = true;
+  const auto d = manta::pipeline::runDesign(o);
+  ASSERT_TRUE(d.feasible) << d.message;
+  EXPECT_NEAR(d.optimum.x[0], 1.0, 2e-3);
+  EXPECT_FALSE(d.active[0]);
+  EXPECT_TRUE(d.active[1]);
+  EXPECT_NEAR(d.optimum.objective, d.start.objective, 1e-4);  // the margin of G_h at the cap: the start's
+  EXPECT_TRUE(fs::exists(dir / "report" / "report.html"));
+  EXPECT_TRUE(fs::exists(dir / "three_views.png"));
+  EXPECT_TRUE(fs::exists(dir / "report" / "figures" / "compare_track.png"));
+}
+
 // A preset's fins are changed by modify tables; keep_trailing_edge keeps each fin's trailing edge.
 TEST(Design, PresetAppendagesChangeThroughModifyTablesKeepingTheTrailingEdge) {
   const fs::path dir = folder("design_text");

@@ -93,6 +93,10 @@ struct DesignOptions {
   int sweepPoints = 7;                 ///< per parameter through the optimum (0: no sweep)
   int tradeoffPoints = 4;              ///< re-solves with the most binding bound moved (0: none)
   bool plots = true;                   ///< render the PNGs (python3-matplotlib)
+  /// Also `manta report` the designed vehicle into DIR/report with the start's set to compare (its
+  /// turning circles overlaid, stability, coefficients side by side); DIR/three_views.png overlays the
+  /// start's and the design's outlines.
+  bool report = false;
   MessageHandler messages;
   void validate() const;
 };
@@ -121,7 +125,8 @@ struct DesignSummary {
 };
 
 /// Runs the design: writes DIR/design.toml (a vehicle file valid for every command), DIR/set.json,
-/// requirements.csv/json, history.csv, sweep.csv, tradeoff.csv, summary.json and (plots) the PNGs.
+/// requirements.csv/json, history.csv, sweep.csv, tradeoff.csv, summary.json, outlines.json and (plots)
+/// the PNGs (history, sweep, trade-off, the three views of start and design overlaid).
 DesignSummary runDesign(const DesignOptions& options);
 
 /// One evaluation of the design at parameter values `x` (in the spec's order): the vehicle file with
