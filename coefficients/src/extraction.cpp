@@ -229,7 +229,9 @@ CoefficientSet overlayFitted(const CoefficientSet& base, const std::vector<Fitte
   const auto names = takeFitted(s, fitted, source);
   // A covariance entry of a base value that was not replaced pairs it with a value it no longer
   // belongs with: the pairs between the two sources are dropped on both sides.
-  for (auto& [key, c] : s.coefficients) {
+  for (auto& entry : s.coefficients) {
+    const std::string& key = entry.first;  // not a structured binding: lambdas may not capture those (C++20)
+    auto& c = entry.second;
     const bool mine = std::find(names.begin(), names.end(), key) != names.end();
     std::erase_if(c.covariance, [&](const auto& kv) {
       const bool other = std::find(names.begin(), names.end(), kv.first) != names.end();

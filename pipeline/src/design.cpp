@@ -785,7 +785,8 @@ std::vector<double> startU(const DesignOptions& o) {
     if (p.start) {
       x = *p.start;
     } else if (!p.scale) {
-      const auto [name, key] = splitPath(p.paths.front());
+      const auto parts = splitPath(p.paths.front());  // no structured binding: the lambda below captures it
+      const std::string &name = parts.first, &key = parts.second;
       const auto it = std::find_if(vf.vehicle.wings.begin(), vf.vehicle.wings.end(),
                                    [&](const cfd::Wing& w) { return w.name == name; });
       if (it == vf.vehicle.wings.end())
