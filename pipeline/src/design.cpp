@@ -1023,11 +1023,7 @@ DesignSummary runDesign(const DesignOptions& o) {
   }
   out.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.plots) {
-    const char* py = std::getenv("MANTA_PYTHON");
-    const std::string python = py                               ? py
-                               : fs::exists("/usr/bin/python3") ? std::string("/usr/bin/python3")
-                                                                : std::string("python3");
-    if (manta::runProcess({python, MANTA_DESIGN_PLOTTER, o.outDir.string()}) != 0)
+    if (manta::runProcess({plottingPython().string(), MANTA_DESIGN_PLOTTER, o.outDir.string()}) != 0)
       throw std::runtime_error("design: the plots failed (" MANTA_DESIGN_PLOTTER "; needs python3-matplotlib)");
   }
   return out;

@@ -35,6 +35,11 @@ void ReportOptions::validate() const {
 
 fs::path defaultReportRenderer() { return MANTA_REPORT_RENDERER; }
 
+fs::path plottingPython() {
+  const char* py = std::getenv("MANTA_PYTHON");
+  return py ? fs::path(py) : fs::exists("/usr/bin/python3") ? fs::path("/usr/bin/python3") : fs::path("python3");
+}
+
 ReportSummary makeReport(const ReportOptions& o) {
   o.validate();
   const auto& messages = o.messages;
@@ -161,12 +166,7 @@ ReportSummary makeReport(const ReportOptions& o) {
   if (!o.render) return summary;
   const char* env = std::getenv("MANTA_REPORT_RENDERER");
   const fs::path renderer = !o.renderer.empty() ? o.renderer : env ? fs::path(env) : defaultReportRenderer();
-  // Debian's interpreter, which has python3-matplotlib (a python3 earlier on PATH may not).
-  const char* py = std::getenv("MANTA_PYTHON");
-  const fs::path python = !o.python.empty()                ? o.python
-                          : py                             ? fs::path(py)
-                          : fs::exists("/usr/bin/python3") ? fs::path("/usr/bin/python3")
-                                                           : fs::path("python3");
+  const fs::path python = !o.python.empty() ? o.python : plottingPython();
   const int status = manta::runProcess({python.string(), renderer.string(), out.string()});
   if (status != 0)
     throw std::runtime_error(

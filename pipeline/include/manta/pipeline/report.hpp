@@ -48,5 +48,8 @@ ReportSummary makeReport(const ReportOptions& options);
 
 /// The renderer manta was built with (report/render.py in the source tree).
 std::filesystem::path defaultReportRenderer();
+/// The interpreter of the plotting scripts: $MANTA_PYTHON, else Debian's /usr/bin/python3 (which has
+/// python3-matplotlib; a python3 earlier on PATH may not), else python3.
+std::filesystem::path plottingPython();
 
 }  // namespace manta::pipeline
