@@ -198,7 +198,14 @@ struct PanelSolver::Impl {
     Eigen::Vector3d a, b, normal;
     int upper, lower;
     int sheet;  // index of the trailing edge (one wing's sheet of strips)
+    // The strip's edges along the body axis when they are not straight lines aft (empty: a
+    // to a + 50 L x̂ and b likewise). A strip that runs into another lifting surface ends on its
+    // leading edge (`absorbed`): that surface takes the circulation on through its own Kutta
+    // condition and wake; a free piece beside it is held clear of its tip (see AftRay).
+    bool absorbed = false;
+    std::vector<Eigen::Vector3d> pathA, pathB;
   };
+  class AftRay;
   std::vector<Wake> wakes;
   WakeModel wakeModel = WakeModel::BodyAxis;
   double extent = 1;         // diagonal of the body's bounding box [m]
@@ -408,6 +415,251 @@ struct PanelSolver::Impl {
   }
 };
 
+// Body-axis wakes that run into another lifting surface. A sheet shed straight aft lies in
+// the plane of its trailing edge and the body axis; a surface downstream in that plane (the
+// upper rudder behind the sail once its tip reaches above the sail's root) would sit inside the
+// sheet, where the wake's potential jumps by Δφ between collocation points a thickness apart: a
+// singular system whose answer flips with round-off (loads out by factors, ±β no longer
+// mirrored). In linear lifting-surface theory the downstream surface takes the sheet's
+// circulation over (the tandem-wing treatment of vortex-lattice and panel methods: Katz &
+// Plotkin, Low-Speed Aerodynamics, 2nd ed., §12.3): the sheet ends on the surface's leading
+// edge, the surface's own Kutta condition carries the jump to its trailing edge and its wake
+// carries it on. A strip whose two edges meet the surface ends there; a strip that meets it over
+// part of its span (the surface's tip inside it) is split, at the tip found by bisection, into an
+// absorbed and a free piece carrying the same Δφ.
+//
+// The free piece's edge is a concentrated vortex running along the absorbing surface's tip. On
+// the tip itself it would pass through the tip cap's collocation points (SUBOFF's rudder tips are
+// at the hull's largest radius, the sail's root height: Cp = −95 on the upper rudder's cap
+// before this treatment). The sheet is a material surface, and the flow round a tip of thickness
+// t displaces it by about t/2, so the edge is held that far off the tip along the surface's chord:
+// a clearance set by the geometry, not by the mesh (a sheet within it counts as meeting the
+// surface). Behind the trailing edge the edge returns to the tip. The clearance is a modelling
+// choice and the loads depend on it: on SUBOFF AFF-8 at 4,000 panels and 4° drift, halving or
+// doubling it moves Y′ by +0.8 % / −1.0 % and N′ by −1.0 % / +1.3 %, and the vertical force (the
+// cap's suction under the edge) by −47 % / +35 %; on a tandem of two coplanar wings the half-span
+// rear wing's lift is about 0.56 of its zero-clearance limit (test
+// LiftingSurface.TandemWingInTheFrontWakeTakesItsCirculationOver). Only surfaces with a trailing
+// edge absorb (the hull and a non-lifting ring have no wake to pass the jump on).
+class PanelSolver::Impl::AftRay {
+ public:
+  AftRay(const SurfaceMesh& mesh, double extent) : mesh_(mesh), extent_(extent) {
+    std::set<std::string> lifting;
+    for (const auto& te : mesh.trailingEdges) lifting.insert(te.part);
+    for (const auto& p : mesh.parts) {
+      if (!p.wetted || p.name == "hull" || !lifting.count(p.name)) continue;
+      Part part;
+      part.name = p.name;
+      for (int k = p.firstPanel; k < p.firstPanel + p.panelCount; ++k) {
+        const auto& q = mesh.panels[k];
+        for (int e = 1; e + 1 < 4; ++e)
+          if (q[0] != q[e] && q[e] != q[e + 1] && q[0] != q[e + 1]) part.triangles.push_back({q[0], q[e], q[e + 1]});
+        for (int v : q) part.vertices.insert(v);
+      }
+      part.clearance = 0.5 * tipThickness(part);
+      parts_.push_back(std::move(part));
+    }
+  }
+
+  // The pieces of the body-axis strip of w (shed by part `own`); absorbed leading-edge vertices
+  // are marked in cut.
+  std::vector<Wake> split(const Wake& w, const std::string& own, std::vector<char>& cut) const {
+    Eigen::Vector3d span = w.b - w.a;
+    span.x() = 0;
+    if (span.norm() < 1e-12 * extent_) return {w};
+    span.normalize();
+    const auto ha = near(w.a, span, own), hb = near(w.b, span, own);
+    if (!ha && !hb) return {w};
+    auto at = [&](double s) -> Eigen::Vector3d { return w.a + s * (w.b - w.a); };
+    auto absorb = [&](Wake piece, int part) {
+      piece.absorbed = true;
+      // Each edge ends where a ray just inside the piece meets the surface (a ray on the
+      // bisected edge itself may only graze the tip).
+      const Eigen::Vector3d in = 1e-3 * (piece.b - piece.a);
+      Eigen::Vector3d endA = piece.a, endB = piece.b;
+      endA.x() = near(piece.a + in, span, own, part).value_or(*near(piece.a, span, own, part)).x;
+      endB.x() = near(piece.b - in, span, own, part).value_or(*near(piece.b, span, own, part)).x;
+      piece.pathA = {piece.a, endA};
+      piece.pathB = {piece.b, endB};
+      markLeadingEdge(piece, parts_[part], cut);
+      return piece;
+    };
+    if (ha && hb && ha->part == hb->part) return {absorb(w, ha->part)};
+    // Bisection for the tip, with its clearance (sNear) and without (sTip): s*Hit meets the
+    // surface, s*Free does not.
+    const bool fromA = ha.has_value();
+    const int part = fromA ? ha->part : hb->part;
+    auto bisect = [&](auto meets) {
+      double sHit = fromA ? 0 : 1, sFree = fromA ? 1 : 0;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (sHit + sFree);
+        (meets(at(mid)) ? sHit : sFree) = mid;
+      }
+      return sHit;
+    };
+    const double sNear = bisect([&](const Eigen::Vector3d& p) { return near(p, span, own, part).has_value(); });
+    const double absorbedShare = fromA ? sNear : 1 - sNear;
+    if (absorbedShare < 1e-9) return {w};
+    if (absorbedShare > 1 - 1e-9) return {absorb(w, part)};
+    Wake inner = w, outer = w;
+    const Eigen::Vector3d edge = at(sNear);
+    if (fromA)
+      inner.b = edge, outer.a = edge;
+    else
+      inner.a = edge, outer.b = edge;
+    // The free piece keeps its clearance along the surface's chord only: behind the surface's
+    // trailing edge its edge returns to the tip, onto the edge of the surface's own wake, which
+    // carries the absorbed Δφ there, so the two edge vortices cancel downstream instead of
+    // trailing as a vortex pair a clearance apart.
+    // The tip on the strip's line (extended beyond the strip where the tip is outside it): the
+    // clearance back from sNear.
+    Eigen::Vector3d ab = w.b - w.a;
+    ab.x() = 0;
+    const double back = parts_[part].clearance / ab.norm(), sTip = fromA ? sNear - back : sNear + back;
+    const Eigen::Vector3d tip = at(sTip), insideTip = at(fromA ? sTip - 1e-3 * back : sTip + 1e-3 * back);
+    const auto exit = last(insideTip, part);
+    const Eigen::Vector3d downstream(-50.0 * extent_, 0, 0);
+    if (exit) {
+      const double xTE = *exit, xBack = xTE - 0.01 * extent_;  // back to the tip over L/100
+      const Eigen::Vector3d& freeEdge = fromA ? outer.a : outer.b;
+      const Eigen::Vector3d& farEdge = fromA ? outer.b : outer.a;
+      std::vector<Eigen::Vector3d> nearPath{freeEdge,
+                                            {xTE, freeEdge.y(), freeEdge.z()},
+                                            {xBack, tip.y(), tip.z()},
+                                            Eigen::Vector3d(xBack, tip.y(), tip.z()) + downstream};
+      std::vector<Eigen::Vector3d> farPath{farEdge,
+                                           {xTE, farEdge.y(), farEdge.z()},
+                                           {xBack, farEdge.y(), farEdge.z()},
+                                           Eigen::Vector3d(xBack, farEdge.y(), farEdge.z()) + downstream};
+      outer.pathA = fromA ? nearPath : farPath;
+      outer.pathB = fromA ? farPath : nearPath;
+    }
+    return {absorb(inner, part), outer};
+  }
+
+ private:
+  struct Part {
+    std::string name;
+    std::vector<std::array<int, 3>> triangles;
+    std::set<int> vertices;
+    double clearance = 0;  // [m]
+  };
+  struct Hit {
+    double x;
+    int part;
+  };
+
+  // Thickness of a part's tip section: the span direction is the principal axis of its vertices
+  // in the y–z plane (across the body axis), the tip the end of it farther from the body axis
+  // (the vertices within 2 % of the span of that end), and the thickness their extent across the
+  // span (normal to it and to the body axis).
+  double tipThickness(const Part& part) const {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int v : part.vertices) mean += mesh_.vertices[v].tail<2>();
+    mean /= double(part.vertices.size());
+    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+    for (int v : part.vertices) {
+      const Eigen::Vector2d d = mesh_.vertices[v].tail<2>() - mean;
+      scatter += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
+    Eigen::Vector2d span = eig.eigenvectors().col(1);
+    int hi = *part.vertices.begin(), lo = hi;
+    for (int v : part.vertices) {
+      const double s = (mesh_.vertices[v].tail<2>() - mean).dot(span);
+      if (s > (mesh_.vertices[hi].tail<2>() - mean).dot(span)) hi = v;
+      if (s < (mesh_.vertices[lo].tail<2>() - mean).dot(span)) lo = v;
+    }
+    if (mesh_.vertices[lo].tail<2>().norm() > mesh_.vertices[hi].tail<2>().norm()) span = -span, std::swap(hi, lo);
+    const double sTip = (mesh_.vertices[hi].tail<2>() - mean).dot(span);
+    const double length = sTip - (mesh_.vertices[lo].tail<2>() - mean).dot(span);
+    const Eigen::Vector2d across(-span.y(), span.x());
+    double tMin = 0, tMax = 0;
+    bool any = false;
+    for (int v : part.vertices) {
+      const Eigen::Vector2d d = mesh_.vertices[v].tail<2>() - mean;
+      if (d.dot(span) < sTip - 0.02 * length) continue;  // not at the tip
+      const double t = d.dot(across);
+      tMin = any ? std::min(tMin, t) : t, tMax = any ? std::max(tMax, t) : t, any = true;
+    }
+    return tMax - tMin;
+  }
+
+  // The first panel of another lifting part (or of `only`) met by the ray from p straight aft
+  // (−x), tested in the y–z projection with a round-off tolerance (a ray in a surface's
+  // mid-plane meets its leading edge exactly on the panel edges there).
+  std::optional<Hit> hit(const Eigen::Vector3d& p, const std::string& own, int only = -1,
+                         const Eigen::Vector3d& shift = Eigen::Vector3d::Zero(), double clearance = 0) const {
+    std::optional<Hit> best;
+    for (int k = 0; k < int(parts_.size()); ++k) {
+      if (parts_[k].name == own || (only >= 0 && k != only)) continue;
+      if (clearance > 0 && parts_[k].clearance != clearance) continue;
+      const Eigen::Vector3d q = p + shift;
+      for (const auto& t : parts_[k].triangles) {
+        const Eigen::Vector3d &A = mesh_.vertices[t[0]], &B = mesh_.vertices[t[1]], &C = mesh_.vertices[t[2]];
+        const double d = (B.y() - A.y()) * (C.z() - A.z()) - (C.y() - A.y()) * (B.z() - A.z());
+        if (std::abs(d) < 1e-14 * extent_ * extent_) continue;  // panel parallel to the ray
+        const double u = ((q.y() - A.y()) * (C.z() - A.z()) - (C.y() - A.y()) * (q.z() - A.z())) / d;
+        const double v = ((B.y() - A.y()) * (q.z() - A.z()) - (q.y() - A.y()) * (B.z() - A.z())) / d;
+        if (u < -1e-9 || v < -1e-9 || u + v > 1 + 1e-9) continue;
+        const double x = A.x() + u * (B.x() - A.x()) + v * (C.x() - A.x());
+        if (x < p.x() - 1e-9 * extent_ && (!best || x > best->x)) best = Hit{x, k};
+      }
+    }
+    return best;
+  }
+
+  // The last (most aft) crossing of the ray from p straight aft with a part: the trailing edge
+  // of a surface the ray runs through.
+  std::optional<double> last(const Eigen::Vector3d& p, int part) const {
+    std::optional<double> out;
+    for (const auto& t : parts_[part].triangles) {
+      const Eigen::Vector3d &A = mesh_.vertices[t[0]], &B = mesh_.vertices[t[1]], &C = mesh_.vertices[t[2]];
+      const double d = (B.y() - A.y()) * (C.z() - A.z()) - (C.y() - A.y()) * (B.z() - A.z());
+      if (std::abs(d) < 1e-14 * extent_ * extent_) continue;
+      const double u = ((p.y() - A.y()) * (C.z() - A.z()) - (C.y() - A.y()) * (p.z() - A.z())) / d;
+      const double v = ((B.y() - A.y()) * (p.z() - A.z()) - (p.y() - A.y()) * (B.z() - A.z())) / d;
+      if (u < -1e-9 || v < -1e-9 || u + v > 1 + 1e-9) continue;
+      const double x = A.x() + u * (B.x() - A.x()) + v * (C.x() - A.x());
+      if (x < p.x() && (!out || x < *out)) out = x;
+    }
+    return out;
+  }
+
+  // hit() for the ray from p or from p moved along the strip's span by a part's clearance either
+  // way: the sheet through p meets that part or passes within its clearance.
+  std::optional<Hit> near(const Eigen::Vector3d& p, const Eigen::Vector3d& span, const std::string& own,
+                          int only = -1) const {
+    std::optional<Hit> best = hit(p, own, only);
+    for (int k = 0; k < int(parts_.size()); ++k) {
+      if (parts_[k].name == own || (only >= 0 && k != only) || parts_[k].clearance <= 0) continue;
+      for (double side : {1.0, -1.0}) {
+        const auto h = hit(p, own, k, side * parts_[k].clearance * span);
+        if (h && (!best || h->x > best->x)) best = h;
+      }
+    }
+    return best;
+  }
+
+  // Vertices of the absorbing part in the strip's plane and span: its leading edge there, where
+  // the surface potential jumps by the absorbed Δφ (and its trailing edge, already a cut).
+  void markLeadingEdge(const Wake& piece, const Part& part, std::vector<char>& cut) const {
+    Eigen::Vector3d span = piece.b - piece.a;
+    span.x() = 0;
+    for (int v : part.vertices) {
+      const Eigen::Vector3d r = mesh_.vertices[v] - piece.a;
+      Eigen::Vector3d ryz = r;
+      ryz.x() = 0;
+      const double s = ryz.dot(span) / span.squaredNorm();
+      if (std::abs(r.dot(piece.normal)) <= 1e-6 * extent_ && s >= -1e-9 && s <= 1 + 1e-9 && r.x() < 0) cut[v] = 1;
+    }
+  }
+
+  const SurfaceMesh& mesh_;
+  double extent_;
+  std::vector<Part> parts_;
+};
+
 PanelSolver::PanelSolver(const SurfaceMesh& mesh, WakeModel wake) : impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
   I.mesh = mesh;
@@ -482,20 +734,32 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh, WakeModel wake) : impl_(std::m
   for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   I.extent = (hi - lo).norm();
   const Eigen::Vector3d downstream(-50.0 * I.extent, 0, 0);
+  const Impl::AftRay aft(mesh, I.extent);
+  std::vector<char> cutVertex(mesh.vertices.size(), 0);  // absorbed leading edges (see below)
   for (std::size_t t = 0; t < mesh.trailingEdges.size(); ++t)
     for (std::size_t j = 0; j < mesh.trailingEdges[t].edges.size(); ++j) {
       const auto& te = mesh.trailingEdges[t];
-      Impl::Wake w{mesh.vertices[te.edges[j][0]],  mesh.vertices[te.edges[j][1]],  Eigen::Vector3d::Zero(),
-                   solverIndex[te.upperPanels[j]], solverIndex[te.lowerPanels[j]], int(t)};
+      Impl::Wake w{mesh.vertices[te.edges[j][0]],
+                   mesh.vertices[te.edges[j][1]],
+                   Eigen::Vector3d::Zero(),
+                   solverIndex[te.upperPanels[j]],
+                   solverIndex[te.lowerPanels[j]],
+                   int(t),
+                   false,
+                   {},
+                   {}};
       if ((w.b - w.a).norm() < 1e-12 || w.upper < 0 || w.lower < 0) continue;  // zero-length TE segment
       w.normal = (w.b - w.a).cross(downstream).normalized();
       if (w.normal.dot(I.centroid[w.upper] - I.centroid[w.lower]) < 0) std::swap(w.a, w.b), w.normal = -w.normal;
-      I.wakes.push_back(w);
+      for (auto& piece : aft.split(w, te.part, cutVertex)) I.wakes.push_back(piece);
     }
   I.wakeBase.resize(N, int(I.wakes.size()));
   for (int j = 0; j < int(I.wakes.size()); ++j) {
     const auto& w = I.wakes[j];
-    I.bodyAxisStrips.push_back({{w.a, w.a + downstream}, {w.b, w.b + downstream}});
+    if (!w.pathA.empty())
+      I.bodyAxisStrips.push_back({w.pathA, w.pathB});
+    else
+      I.bodyAxisStrips.push_back({{w.a, w.a + downstream}, {w.b, w.b + downstream}});
     I.wakeBase.col(j) = I.stripInfluence(I.bodyAxisStrips[j].a, I.bodyAxisStrips[j].b, w.normal);
     // φ(P) gains ∫ Δφ ∂/∂n_w (1/4πr) dS over the wake, Δφ = φ_upper − φ_lower.
     A.col(w.upper) -= I.wakeBase.col(j);
@@ -523,7 +787,8 @@ PanelSolver::PanelSolver(const SurfaceMesh& mesh, WakeModel wake) : impl_(std::m
   I.gradient.resize(N);
   // Trailing-edge vertices: panels that meet only there lie on opposite sides of a wake,
   // where φ jumps by Δφ, so they are not neighbours for the surface gradient.
-  std::vector<char> onTE(mesh.vertices.size(), 0);
+  // The same holds where an absorbed wake ends on a leading edge (cutVertex).
+  std::vector<char> onTE = cutVertex;
   for (const auto& te : mesh.trailingEdges)
     for (const auto& e : te.edges) onTE[e[0]] = onTE[e[1]] = 1;
   for (int i = 0; i < N; ++i) {
@@ -701,11 +966,15 @@ PanelSolver::Trefftz PanelSolver::trefftz(const FlowSolution& flow, double U, do
     double gamma;
   };
   std::vector<Seg> segs;
-  for (const auto& w : I.wakes) {
-    const std::size_t j = segs.size();
+  for (std::size_t j = 0; j < I.wakes.size(); ++j) {
+    const auto& w = I.wakes[j];
+    if (w.absorbed) continue;  // its circulation leaves in the absorbing surface's wake
     const double gamma =
         flow.wakeStrength.size() == int(I.wakes.size()) ? flow.wakeStrength[j] : flow.phi[w.upper] - flow.phi[w.lower];
-    Seg sg{{w.a.y(), w.a.z()}, {w.b.y(), w.b.z()}, {w.normal.y(), w.normal.z()}, gamma};
+    // The trace far downstream (a free piece beside an absorbing surface has moved back to
+    // its tip there).
+    const Eigen::Vector3d a = w.pathA.empty() ? w.a : w.pathA.back(), b = w.pathB.empty() ? w.b : w.pathB.back();
+    Seg sg{{a.y(), a.z()}, {b.y(), b.z()}, {w.normal.y(), w.normal.z()}, gamma};
     sg.n.normalize();
     segs.push_back(sg);
   }

@@ -283,3 +283,44 @@ TEST(Junction, RootFootprintKeepsItsColumnsAtHighResolution) {
     EXPECT_LT(widest, 2.05) << C;
   }
 }
+
+// Stern fins beyond the hull's shadow (tips above the sail's root height): the upper rudder runs
+// into the sail's body-axis wake sheet, which ends on its leading edge (the rudder carries the
+// circulation on). Before, the rudder sat inside the sheet: at 1.2× span a 10° drift gave
+// Z′ = −1.44 and M′ = −0.68 (against Y′ = 0.018), at 1.1× Y′ was +0.048 at +10° and −0.025 at
+// −10°, and already at 1.02× the ±β loads differed by 6–12 %. Now they mirror to round-off and
+// move smoothly with the span through the shadow's edge.
+TEST(Junction, FinsBeyondTheHullShadowMeetTheSailWake) {
+  auto scaled = [](double factor) {
+    Vehicle v = suboffPreset("AFF-8");
+    for (auto& w : v.wings)
+      if (w.name != "sail") w.span *= factor;
+    return v;
+  };
+  PanelCaptiveOptions o;
+  o.mesh = MeshOptions::forPanelCount(suboffPreset("AFF-8"), 1500);
+  CaptiveCondition p{CaptiveTest::Drift, 3.0}, m{CaptiveTest::Drift, 3.0};
+  p.drift = 10 * manta::kRadPerDeg;
+  m.drift = -p.drift;
+  std::vector<double> Y, N;
+  for (double factor : {0.98, 1.0, 1.02, 1.1, 1.2}) {
+    const auto solver = makePanelCaptiveSolver(scaled(factor), o, kRef);
+    const auto rp = solver->run(p), rm = solver->run(m);
+    std::printf("span x%.2f: Y' %.6f N' %.6f Z' %.6f M' %.6f\n", factor, rp.prime[1], rp.prime[5], rp.prime[2],
+                rp.prime[4]);
+    EXPECT_NEAR(rp.prime[1], -rm.prime[1], 1e-9 * std::abs(rp.prime[1])) << factor;
+    EXPECT_NEAR(rp.prime[5], -rm.prime[5], 1e-9 * std::abs(rp.prime[5])) << factor;
+    EXPECT_NEAR(rp.prime[2], rm.prime[2], 1e-9 * std::abs(rp.prime[1])) << factor;
+    EXPECT_LT(std::abs(rp.prime[2]), 0.5 * std::abs(rp.prime[1])) << factor;
+    Y.push_back(rp.prime[1]);
+    N.push_back(rp.prime[5]);
+  }
+  // Smooth through the shadow's edge (factor 1): the steps either side of it agree within a
+  // fraction of the step itself, and larger fins give more side force and less yaw moment.
+  EXPECT_LT(std::abs((Y[2] - Y[1]) - (Y[1] - Y[0])), 0.5 * std::abs(Y[2] - Y[0]));
+  EXPECT_LT(std::abs((N[2] - N[1]) - (N[1] - N[0])), 0.5 * std::abs(N[2] - N[0]));
+  for (std::size_t k = 1; k < Y.size(); ++k) {
+    EXPECT_GT(Y[k], Y[k - 1]);
+    EXPECT_LT(N[k], N[k - 1]);
+  }
+}

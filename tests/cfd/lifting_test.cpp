@@ -160,3 +160,79 @@ TEST(LiftingSurface, TurnedNormalsEqualTheTurnedOnsetFlow) {
     EXPECT_GT(onset.phi.norm(), 0.0);
   }
 }
+
+namespace {
+// Two wings in one plane, the second `gap` chords behind the first (span rearSpan): a tandem
+// whose rear wing lies in the front wing's wake sheet.
+SurfaceMesh tandemWings(double frontSpan, double rearSpan, double gap) {
+  auto chord = [](double) { return 1.0; };
+  SurfaceMesh m = isolatedWingMesh(frontSpan, chord, 0.0, sectionFromName("naca0012"), 12, 16);
+  const SurfaceMesh rear = isolatedWingMesh(rearSpan, chord, 0.0, sectionFromName("naca0012"), 12, 16);
+  m.parts.front().name = m.trailingEdges.front().part = "front";
+  const int nv = int(m.vertices.size()), np = int(m.panels.size());
+  for (const auto& v : rear.vertices) m.vertices.push_back(v - Eigen::Vector3d(1.0 + gap, 0, 0));
+  for (auto p : rear.panels) {
+    for (int& k : p) k += nv;
+    m.panels.push_back(p);
+  }
+  for (auto p : rear.parts) {
+    p.name = "rear";
+    p.firstPanel += np;
+    m.parts.push_back(p);
+  }
+  for (auto te : rear.trailingEdges) {
+    te.part = "rear";
+    for (auto& e : te.edges) e[0] += nv, e[1] += nv;
+    for (int& k : te.upperPanels) k += np;
+    for (int& k : te.lowerPanels) k += np;
+    m.trailingEdges.push_back(te);
+  }
+  m.covered.assign(m.panels.size(), 0);
+  return m;
+}
+
+struct TandemLift {
+  double front, rear, trefftz;  // C_L on one wing's area
+};
+TandemLift tandemLift(const SurfaceMesh& mesh, double alpha) {
+  const PanelSolver solver(mesh);
+  const double U = 1, rho = 1, q = 0.5 * rho * U * U * 4.0;
+  const Eigen::Vector3d V = -U * Eigen::Vector3d(std::cos(alpha), 0, std::sin(alpha)),
+                        liftDir(std::sin(alpha), 0, -std::cos(alpha));
+  const auto flow = solver.uniformFlow(V);
+  const auto n = solver.normals();
+  TandemLift out{0, 0, solver.trefftz(flow, U, rho).lift / q};
+  const int rearFirst = mesh.parts[1].firstPanel;
+  for (int i = 0; i < solver.panelCount(); ++i) {
+    const int k = solver.meshPanel(i);
+    const double dL = -0.5 * rho * U * U * flow.cp[i] * mesh.area(k) * n[i].dot(liftDir) / q;
+    (k < rearFirst ? out.front : out.rear) += dL;
+  }
+  return out;
+}
+}  // namespace
+
+// A wing in the wake sheet of another (the upper rudder behind the sail once its tip reaches
+// above the sail's root): the sheet ends on the rear wing's leading edge and its circulation
+// leaves through the rear wing's own Kutta condition and wake. Lift is then conserved between
+// the surface pressure and the Trefftz plane (the front sheet is not counted twice), the rear
+// wing works in the front wing's downwash, and a shorter rear wing, which takes over only part
+// of the sheet, does the same. With the sheet running on through the rear wing the system was
+// singular: C_L of the rear wing −8.9 (full span) and −17 (half span), the Trefftz lift −8.7.
+TEST(LiftingSurface, TandemWingInTheFrontWakeTakesItsCirculationOver) {
+  const double a = 4 * manta::kRadPerDeg;
+  const auto single = runWing(4.0, false, "naca0012", a, 12, 16);
+  for (double rearSpan : {4.0, 2.0}) {
+    // The rear wing alone, on the front wing's area.
+    const double alone = runWing(rearSpan, false, "naca0012", a, 12, 16).CLpressure * rearSpan / 4;
+    const auto mesh = tandemWings(4.0, rearSpan, 2.0);
+    const auto t = tandemLift(mesh, a), m = tandemLift(mesh, -a);
+    std::printf("rear span %.0f: C_L front %.4f rear %.4f (alone %.4f) Trefftz %.4f (front alone %.4f)\n", rearSpan,
+                t.front, t.rear, alone, t.trefftz, single.CLpressure);
+    EXPECT_TRUE(manta::test::relNear(t.trefftz, t.front + t.rear, 0.05)) << "rear span " << rearSpan;
+    EXPECT_GT(t.rear, 0.15 * alone);  // it lifts, in the front wing's downwash
+    EXPECT_LT(t.rear, 0.6 * alone);
+    EXPECT_TRUE(manta::test::relNear(t.front, single.CLpressure, 0.05));  // the front wing hardly feels the rear
+    EXPECT_NEAR(t.front + t.rear, -(m.front + m.rear), 1e-9);
+  }
+}

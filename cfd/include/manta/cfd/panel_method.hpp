@@ -22,6 +22,12 @@
 // rank-m update (m trailing-edge segments), so the solve reuses the single LU through the
 // Woodbury identity (Golub & Van Loan, Matrix Computations, 4th ed., §2.1.4).
 //
+// A body-axis sheet that runs into another lifting surface downstream (the upper rudder behind
+// the sail, once its tip is above the sail's root) ends on that surface's leading edge, which
+// carries the circulation on through its own Kutta condition and wake; a piece of the sheet beside
+// it is held half the surface's tip thickness clear of the tip along its chord (see AftRay in the
+// .cpp).
+//
 // Where a wake sheet is attached to the surface (a wing root's wake along the hull) the
 // surface potential jumps by Δφ across it; surface gradients are taken one-sided there
 // (see cutStencils in the .cpp). Loads on wings come from surface pressure; lift and induced
