@@ -55,7 +55,7 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
   {
     struct Args {
       std::string in, out, db, reference;
-      std::vector<std::string> compare, without;
+      std::vector<std::string> compare, compareVehicles, without;
       std::vector<double> rudders = {10, 20, 30};
       double speed = 0;
       int panels = 4000;
@@ -79,6 +79,9 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
                     "further coefficient sets: turning circles overlaid, coefficients side by side with the set and "
                     "the reference")
         ->check(CLI::ExistingFile);
+    rep->add_option("--compare-vehicle", a->compareVehicles,
+                    "vehicle files drawn over the input vehicle's three views (e.g. a design's start)")
+        ->check(CLI::ExistingFile);
     rep->add_option("--rudders", a->rudders, "turning-circle rudder angles [deg]")
         ->check(Finite & CLI::Range(-90.0, 90.0))
         ->capture_default_str();
@@ -97,6 +100,7 @@ void addPipelineCommands(CLI::App& app, Commands& commands) {
                           o.database = a->db;
                           o.referenceSet = a->reference;
                           for (const auto& c : a->compare) o.compare.emplace_back(c);
+                          for (const auto& c : a->compareVehicles) o.compareVehicles.emplace_back(c);
                           o.ruddersDeg = a->rudders;
                           o.svg = a->svg;
                           o.speed = a->speed;

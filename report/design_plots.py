@@ -16,6 +16,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import outlines as outlines_module  # noqa: E402
+
 
 def read_csv(path):
     if not os.path.exists(path):
@@ -114,42 +117,9 @@ def main():
     if os.path.exists(outlines):
         with open(outlines) as f:
             views = json.load(f)
-        fig, axes = plt.subplots(3, 1, figsize=(9, 8.5), gridspec_kw={"height_ratios": [1, 1, 1.2]})
         styles = {"start": dict(color="0.55", ls="--", lw=1.0), "design": dict(color="C0", ls="-", lw=1.4)}
-        for key in ("start", "design"):
-            v, st = views[key], styles[key]
-            s = [p[0] for p in v["hull"]]
-            r = [p[1] for p in v["hull"]]
-            for ax in axes[:2]:  # side (x-z, up positive) and plan (x-y, starboard down)
-                ax.plot(s, r, **st)
-                ax.plot(s, [-x for x in r], **st, label=key if ax is axes[0] else None)
-            import numpy as np
-            th = np.linspace(0, 2 * np.pi, 200)
-            axes[2].plot(max(r) * np.cos(th), max(r) * np.sin(th), **st, label=key)
-            for w in v.get("wings", []):
-                c = w["corners"] + [w["corners"][0]]
-                xs = [p[0] for p in c]
-                ys = [p[1] for p in c]
-                zs = [-p[2] for p in c]  # z down in body axes: up is -z
-                if max(abs(z) for z in zs) > 1e-9 and max(abs(y) for y in ys) < 1e-6 * (1 + max(abs(z) for z in zs)):
-                    axes[0].plot(xs, zs, **st)
-                elif max(abs(y) for y in ys) > 1e-9 and max(abs(z) for z in zs) < 1e-6 * (1 + max(abs(y) for y in ys)):
-                    axes[1].plot(xs, [-y for y in ys], **st)
-                else:
-                    axes[0].plot(xs, zs, **st)
-                    axes[1].plot(xs, [-y for y in ys], **st)
-                axes[2].plot([ys[0], ys[1]], [zs[0], zs[1]], **st)  # seen from ahead: root to tip
-        axes[0].set_title("side view (up)")
-        axes[1].set_title("plan view (starboard down)")
-        axes[2].set_title("seen from ahead")
-        for ax in axes:
-            ax.set_aspect("equal")
-            ax.grid(alpha=0.3)
-        axes[0].set_xlabel("aft of the nose [m]")
-        axes[1].set_xlabel("aft of the nose [m]")
-        axes[2].set_xlabel("starboard [m]")
-        axes[0].legend(fontsize=8)
-        fig.suptitle("Start (dashed) and design (solid)", fontsize=10)
+        fig = outlines_module.three_views([(k, views[k], styles[k]) for k in ("start", "design")],
+                                          "Start (dashed) and design (solid)")
         save(fig, os.path.join(folder, "three_views.png"))
     print(f"design plots in {folder}")
 

@@ -24,6 +24,9 @@ import numpy  # comes with python3-matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import outlines  # noqa: E402  (report/outlines.py, beside this file)
+
 # figure.autolayout: tight_layout at the one draw of each file (savefig.bbox "tight" drew every
 # figure twice: 12 of the SUBOFF report's 1.8 s of drawing).
 plt.rcParams.update({"font.size": 10, "axes.grid": True, "grid.alpha": 0.3, "figure.dpi": 110,
@@ -798,6 +801,18 @@ def main():
         svg = svg[svg.find("<svg"):]
         out.append(f"<figure>{svg}<figcaption>Three views of the geometry ({html.escape(rep['input'])}), the "
                    "surface the captive tests were computed on.</figcaption></figure>")
+    if rep.get("outlines"):  # other vehicles' three views drawn over this one's (manta design --report)
+        with open(path(rep["outlines"])) as f:
+            views = json.load(f)
+        styles = [dict(color="C0", ls="-", lw=1.4)] + [dict(color=f"C{k + 1}", ls="--", lw=1.0)
+                                                        for k in range(len(views) - 1)]
+        fig = outlines.three_views([(v["label"], v["outline"], st) for v, st in zip(views, styles)],
+                                   f"{views[0]['label']} (solid) against " +
+                                   ", ".join(v["label"] for v in views[1:]) + " (dashed)")
+        name = figs.save(fig, "three_views_compared",
+                         "Three views of this vehicle (solid) with the compared vehicles' outlines (dashed): hull "
+                         "profile and each appendage's planform.")
+        out.append(figs.img(name))
     vf = vehicle_figure(figs, cset)
     if vf:
         out.append(figs.img(vf))

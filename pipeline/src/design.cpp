@@ -817,30 +817,6 @@ std::string csvRow(const DesignEvaluation& e) {
   for (double v : e.values) s += fmt::format("{:.10g},", v);
   return s + fmt::format("{:.10g},{:.4e}", e.objective, e.maxViolation);
 }
-
-// The vehicle's outline for the three views: the hull's radius along its length and each appendage's
-// planform corners (root LE, tip LE, tip TE, root TE) in body axes with x measured aft of the nose.
-nlohmann::json outline(const fs::path& vehicleFile) {
-  const cfd::VehicleFile vf = cfd::readVehicleFile(vehicleFile);
-  const auto& hull = *vf.vehicle.hull;
-  nlohmann::json j;
-  for (int k = 0; k <= 200; ++k) {
-    const double sk = hull.length() * k / 200.0;
-    j["hull"].push_back({sk, hull.radius(sk)});
-  }
-  for (const auto& w : vf.vehicle.wings) {
-    const Eigen::Vector3d e = w.spanDirection();
-    auto corner = [&](double sAft, double r) { return nlohmann::json{sAft, r * e.y(), r * e.z()}; };
-    const double tipLe = w.leadingEdgeAt(w.tipRadius());
-    j["wings"].push_back(
-        {{"name", w.name},
-         {"corners",
-          {corner(w.rootLeadingEdge, w.rootRadius), corner(tipLe, w.tipRadius()),
-           corner(tipLe + w.tipChord, w.tipRadius()), corner(w.rootLeadingEdge + w.rootChord, w.rootRadius)}}});
-  }
-  return j;
-}
-
 }  // namespace
 
 DesignEvaluation evaluateDesign(const DesignOptions& o, const std::vector<double>& x) {
@@ -949,9 +925,11 @@ DesignSummary runDesign(const DesignOptions& o) {
   }
   out.history = eval.history;
   // The three views of the start and the design, for the overlay figure.
-  manta::writeFileAtomic(
-      o.outDir / "outlines.json",
-      nlohmann::json{{"start", outline(o.vehicleFile)}, {"design", outline(out.vehicleFile)}}.dump() + "\n");
+  manta::writeFileAtomic(o.outDir / "outlines.json",
+                         nlohmann::json{{"start", nlohmann::json::parse(vehicleOutlineJson(o.vehicleFile))},
+                                        {"design", nlohmann::json::parse(vehicleOutlineJson(out.vehicleFile))}}
+                                 .dump() +
+                             "\n");
   // Sweeps through the optimum, one parameter at a time.
   if (o.sweepPoints > 0) {
     notify(say, MessageLevel::Info, "sweeps through the optimum\n");
@@ -1016,6 +994,7 @@ DesignSummary runDesign(const DesignOptions& o) {
     ro.outDir = o.outDir / "report";
     ro.database = o.outDir / "manta.db";
     ro.compare = {fs::absolute(out.start.setFile)};
+    ro.compareVehicles = {fs::absolute(o.vehicleFile)};
     ro.panels = o.panels > 0 ? o.panels : 4000;
     ro.captive = o.captive;
     ro.messages = {};

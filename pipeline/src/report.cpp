@@ -28,9 +28,34 @@ void ReportOptions::validate() const {
   if (input.empty()) throw std::invalid_argument("report: input is empty");
   if (outDir.empty()) throw std::invalid_argument("report: outDir is empty");
   if (panels <= 0) throw std::invalid_argument("report: panels must be positive");
+  if (!compareVehicles.empty() && input.extension() != ".toml")
+    throw InputError(input.string(), "--compare-vehicle",
+                     "vehicle files are drawn over the input's three views, but the input is not a vehicle file "
+                     "(.toml)");
   for (double d : ruddersDeg)
     if (!std::isfinite(d)) throw std::invalid_argument("report: ruddersDeg must be finite");
   captive.validate();
+}
+
+std::string vehicleOutlineJson(const fs::path& vehicleFile) {
+  const cfd::VehicleFile vf = cfd::readVehicleFile(vehicleFile);
+  const auto& hull = *vf.vehicle.hull;
+  nlohmann::json j;
+  for (int k = 0; k <= 200; ++k) {
+    const double sk = hull.length() * k / 200.0;
+    j["hull"].push_back({sk, hull.radius(sk)});
+  }
+  for (const auto& w : vf.vehicle.wings) {
+    const Eigen::Vector3d e = w.spanDirection();
+    auto corner = [&](double sAft, double r) { return nlohmann::json{sAft, r * e.y(), r * e.z()}; };
+    const double tipLe = w.leadingEdgeAt(w.tipRadius());
+    j["wings"].push_back(
+        {{"name", w.name},
+         {"corners",
+          {corner(w.rootLeadingEdge, w.rootRadius), corner(tipLe, w.tipRadius()),
+           corner(tipLe + w.tipChord, w.tipRadius()), corner(w.rootLeadingEdge + w.rootChord, w.rootRadius)}}});
+  }
+  return j.dump();
 }
 
 fs::path defaultReportRenderer() { return MANTA_REPORT_RENDERER; }
@@ -75,6 +100,16 @@ ReportSummary makeReport(const ReportOptions& o) {
     manta::writeFileAtomic(data / "three_view.svg", cfd::threeViewSvg(mesh, vf.vehicle.name));
     manifest["three_view_svg"] = fs::absolute(data / "three_view.svg").string();
     manifest["title"] = vf.vehicle.name + ": coefficients, stability and maneuvers";
+    // The outlines of this vehicle and the ones to compare, for the overlaid three views.
+    if (!o.compareVehicles.empty()) {
+      nlohmann::json views;
+      views.push_back(
+          {{"label", o.input.filename().string()}, {"outline", nlohmann::json::parse(vehicleOutlineJson(o.input))}});
+      for (const auto& c : o.compareVehicles)
+        views.push_back({{"label", c.filename().string()}, {"outline", nlohmann::json::parse(vehicleOutlineJson(c))}});
+      manta::writeFileAtomic(data / "outlines.json", views.dump() + "\n");
+      manifest["outlines"] = fs::absolute(data / "outlines.json").string();
+    }
   }
   const co::CoefficientSet set = co::readCoefficientSet(setFile);
   if (!manifest.contains("title")) manifest["title"] = set.vehicleName + ": stability and maneuvers";

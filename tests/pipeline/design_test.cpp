@@ -8,8 +8,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "manta/cfd/vehicle_file.hpp"
+#include "manta/common/files.hpp"
 #include "manta/common/input_error.hpp"
 
 namespace {
@@ -137,6 +139,12 @@ TEST(Design, MaximisedMarginStopsAtTheBindingCap) {
   EXPECT_TRUE(fs::exists(dir / "report" / "report.html"));
   EXPECT_TRUE(fs::exists(dir / "three_views.png"));
   EXPECT_TRUE(fs::exists(dir / "report" / "figures" / "compare_track.png"));
+  // The report itself draws the start's outline over the design's three views.
+  EXPECT_TRUE(fs::exists(dir / "report" / "figures" / "three_views_compared.png"));
+  const auto views = nlohmann::json::parse(manta::readTextFile(dir / "report" / "data" / "outlines.json"));
+  ASSERT_EQ(views.size(), 2u);
+  EXPECT_EQ(views[1]["label"], o.vehicleFile.filename().string());
+  EXPECT_EQ(views[0]["outline"]["wings"].size(), views[1]["outline"]["wings"].size());
 }
 
 // A preset's fins are changed by modify tables; keep_trailing_edge keeps each fin's trailing edge.

@@ -22,6 +22,9 @@ struct ReportOptions {
   /// Further sets: their turning circles overlaid, their coefficients side by side with this set and the
   /// reference on this set's length and origin (e.g. a RANS set against the panel set and a tank set).
   std::vector<std::filesystem::path> compare;
+  /// Vehicle files whose three views are drawn over this one's (vehicle input only; e.g. the start
+  /// of a design against the design).
+  std::vector<std::filesystem::path> compareVehicles;
   std::vector<double> ruddersDeg = {10, 20, 30};  ///< turning-circle rudder angles [deg]
   double speed = 0;                               ///< approach speed [m/s]; 0: the set's reference speed
   int panels = 4000;                              ///< panel count of the pipeline (vehicle input)
@@ -41,6 +44,11 @@ struct ReportSummary {
   std::filesystem::path html, manifest;  ///< report.html (if rendered), report.json
   bool maneuversOk = true;               ///< false if an integration failed (nothing rendered then)
 };
+
+/// The outline of a vehicle file for the overlaid three views (JSON: the hull profile as
+/// (s aft of the nose, radius) pairs [m], and each appendage's name and planform corners
+/// (s, y, z) [m], root leading edge, tip leading edge, tip and root trailing edges).
+std::string vehicleOutlineJson(const std::filesystem::path& vehicleFile);
 
 /// Builds the report. Throws InputError for bad input, std::runtime_error when the renderer
 /// fails (naming the command).
