@@ -585,25 +585,29 @@ class PanelSolver::Impl::AftRay {
     return tMax - tMin;
   }
 
-  // The first panel of another lifting part (or of `only`) met by the ray from p straight aft
-  // (−x), tested in the y–z projection with a round-off tolerance (a ray in a surface's
-  // mid-plane meets its leading edge exactly on the panel edges there).
+  // Where the line through q along x crosses triangle t: its x, tested in the y–z projection with
+  // a round-off tolerance (a ray in a surface's mid-plane meets its leading edge exactly on the
+  // panel edges there); nothing for a triangle parallel to x.
+  std::optional<double> crossing(const Eigen::Vector3d& q, const std::array<int, 3>& t) const {
+    const Eigen::Vector3d &A = mesh_.vertices[t[0]], &B = mesh_.vertices[t[1]], &C = mesh_.vertices[t[2]];
+    const double d = (B.y() - A.y()) * (C.z() - A.z()) - (C.y() - A.y()) * (B.z() - A.z());
+    if (std::abs(d) < 1e-14 * extent_ * extent_) return std::nullopt;
+    const double u = ((q.y() - A.y()) * (C.z() - A.z()) - (C.y() - A.y()) * (q.z() - A.z())) / d;
+    const double v = ((B.y() - A.y()) * (q.z() - A.z()) - (q.y() - A.y()) * (B.z() - A.z())) / d;
+    if (u < -1e-9 || v < -1e-9 || u + v > 1 + 1e-9) return std::nullopt;
+    return A.x() + u * (B.x() - A.x()) + v * (C.x() - A.x());
+  }
+
+  // The first panel of another lifting part (or of `only`) met by the ray from p + shift straight
+  // aft (−x).
   std::optional<Hit> hit(const Eigen::Vector3d& p, const std::string& own, int only = -1,
-                         const Eigen::Vector3d& shift = Eigen::Vector3d::Zero(), double clearance = 0) const {
+                         const Eigen::Vector3d& shift = Eigen::Vector3d::Zero()) const {
     std::optional<Hit> best;
     for (int k = 0; k < int(parts_.size()); ++k) {
       if (parts_[k].name == own || (only >= 0 && k != only)) continue;
-      if (clearance > 0 && parts_[k].clearance != clearance) continue;
-      const Eigen::Vector3d q = p + shift;
       for (const auto& t : parts_[k].triangles) {
-        const Eigen::Vector3d &A = mesh_.vertices[t[0]], &B = mesh_.vertices[t[1]], &C = mesh_.vertices[t[2]];
-        const double d = (B.y() - A.y()) * (C.z() - A.z()) - (C.y() - A.y()) * (B.z() - A.z());
-        if (std::abs(d) < 1e-14 * extent_ * extent_) continue;  // panel parallel to the ray
-        const double u = ((q.y() - A.y()) * (C.z() - A.z()) - (C.y() - A.y()) * (q.z() - A.z())) / d;
-        const double v = ((B.y() - A.y()) * (q.z() - A.z()) - (q.y() - A.y()) * (B.z() - A.z())) / d;
-        if (u < -1e-9 || v < -1e-9 || u + v > 1 + 1e-9) continue;
-        const double x = A.x() + u * (B.x() - A.x()) + v * (C.x() - A.x());
-        if (x < p.x() - 1e-9 * extent_ && (!best || x > best->x)) best = Hit{x, k};
+        const auto x = crossing(p + shift, t);
+        if (x && *x < p.x() - 1e-9 * extent_ && (!best || *x > best->x)) best = Hit{*x, k};
       }
     }
     return best;
@@ -614,14 +618,8 @@ class PanelSolver::Impl::AftRay {
   std::optional<double> last(const Eigen::Vector3d& p, int part) const {
     std::optional<double> out;
     for (const auto& t : parts_[part].triangles) {
-      const Eigen::Vector3d &A = mesh_.vertices[t[0]], &B = mesh_.vertices[t[1]], &C = mesh_.vertices[t[2]];
-      const double d = (B.y() - A.y()) * (C.z() - A.z()) - (C.y() - A.y()) * (B.z() - A.z());
-      if (std::abs(d) < 1e-14 * extent_ * extent_) continue;
-      const double u = ((p.y() - A.y()) * (C.z() - A.z()) - (C.y() - A.y()) * (p.z() - A.z())) / d;
-      const double v = ((B.y() - A.y()) * (p.z() - A.z()) - (p.y() - A.y()) * (B.z() - A.z())) / d;
-      if (u < -1e-9 || v < -1e-9 || u + v > 1 + 1e-9) continue;
-      const double x = A.x() + u * (B.x() - A.x()) + v * (C.x() - A.x());
-      if (x < p.x() && (!out || x < *out)) out = x;
+      const auto x = crossing(p, t);
+      if (x && *x < p.x() && (!out || *x < *out)) out = x;
     }
     return out;
   }
