@@ -466,8 +466,9 @@ class PanelSolver::Impl::AftRay {
   std::vector<Wake> split(const Wake& w, const std::string& own, std::vector<char>& cut) const {
     Eigen::Vector3d span = w.b - w.a;
     span.x() = 0;
-    if (span.norm() < 1e-12 * extent_) return {w};
-    span.normalize();
+    const double spanLength = span.norm();  // the strip's width across the body axis [m]
+    if (spanLength < 1e-12 * extent_) return {w};
+    span /= spanLength;
     const auto ha = near(w.a, span, own), hb = near(w.b, span, own);
     if (!ha && !hb) return {w};
     auto at = [&](double s) -> Eigen::Vector3d { return w.a + s * (w.b - w.a); };
@@ -485,19 +486,15 @@ class PanelSolver::Impl::AftRay {
       return piece;
     };
     if (ha && hb && ha->part == hb->part) return {absorb(w, ha->part)};
-    // Bisection for the tip, with its clearance (sNear) and without (sTip): s*Hit meets the
-    // surface, s*Free does not.
+    // Bisection for the tip plus its clearance: sNear meets the surface (or passes within its
+    // clearance), sFree does not.
     const bool fromA = ha.has_value();
     const int part = fromA ? ha->part : hb->part;
-    auto bisect = [&](auto meets) {
-      double sHit = fromA ? 0 : 1, sFree = fromA ? 1 : 0;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (sHit + sFree);
-        (meets(at(mid)) ? sHit : sFree) = mid;
-      }
-      return sHit;
-    };
-    const double sNear = bisect([&](const Eigen::Vector3d& p) { return near(p, span, own, part).has_value(); });
+    double sNear = fromA ? 0 : 1, sFree = fromA ? 1 : 0;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (sNear + sFree);
+      (near(at(mid), span, own, part) ? sNear : sFree) = mid;
+    }
     const double absorbedShare = fromA ? sNear : 1 - sNear;
     if (absorbedShare < 1e-9) return {w};
     if (absorbedShare > 1 - 1e-9) return {absorb(w, part)};
@@ -513,9 +510,7 @@ class PanelSolver::Impl::AftRay {
     // trailing as a vortex pair a clearance apart.
     // The tip on the strip's line (extended beyond the strip where the tip is outside it): the
     // clearance back from sNear.
-    Eigen::Vector3d ab = w.b - w.a;
-    ab.x() = 0;
-    const double back = parts_[part].clearance / ab.norm(), sTip = fromA ? sNear - back : sNear + back;
+    const double back = parts_[part].clearance / spanLength, sTip = fromA ? sNear - back : sNear + back;
     const Eigen::Vector3d tip = at(sTip), insideTip = at(fromA ? sTip - 1e-3 * back : sTip + 1e-3 * back);
     const auto exit = last(insideTip, part);
     const Eigen::Vector3d downstream(-50.0 * extent_, 0, 0);
