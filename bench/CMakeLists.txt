@@ -22,3 +22,8 @@ target_link_libraries(manta_turn_loop PRIVATE manta_maneuvers)
 add_executable(manta_design_bench design_bench.cpp)
 target_link_libraries(manta_design_bench PRIVATE manta_pipeline benchmark::benchmark)
 target_compile_definitions(manta_design_bench PRIVATE MANTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# System identification from trials (issue 20: 12 coefficients from 600 s at 10 Hz in at most 30 s).
+add_executable(manta_identify_bench identify_bench.cpp)
+target_link_libraries(manta_identify_bench PRIVATE manta_maneuvers benchmark::benchmark)
+target_compile_definitions(manta_identify_bench PRIVATE MANTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -19,7 +19,8 @@ manta_test(openfoam_test cfd/openfoam_test.cpp)
 manta_test(eom_test eom/rigid_body_test.cpp eom/hydrostatics_test.cpp eom/vehicle_model_test.cpp)
 target_link_libraries(coefficients_test PRIVATE PkgConfig::SQLITE3)  # the database test edits a file directly
 manta_test(maneuvers_test maneuvers/stability_test.cpp maneuvers/turning_circle_test.cpp
-  maneuvers/zigzag_spiral_test.cpp maneuvers/sensitivity_test.cpp maneuvers/uncertainty_test.cpp)
+  maneuvers/zigzag_spiral_test.cpp maneuvers/sensitivity_test.cpp maneuvers/uncertainty_test.cpp
+  maneuvers/identification_test.cpp)
 manta_test(pipeline_test pipeline/pipeline_test.cpp pipeline/vehicle_properties_test.cpp pipeline/uncertainty_test.cpp
   pipeline/design_test.cpp)
 target_link_libraries(pipeline_test PRIVATE manta_pipeline)

@@ -145,6 +145,7 @@ int sensitivityRhs(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector* y
   for (int j = 0; j < Ns; ++j) {
     double* out = N_VGetArrayPointer(ySdot[j]);
     directional(d, t, yy, f, N_VGetArrayPointer(yS[j]), out);
+    if (j >= int(d->parameters.size())) continue;  // an initial state's: no explicit term
     coefficientDerivative(*d->model, d->parameters[std::size_t(j)], x.data(), cmd, xdot.data(), dxdot.data());
     for (int i = 0; i < kOde; ++i) out[i] += dxdot[kOdeToState[i]];
   }
@@ -358,9 +359,25 @@ class PositionQuadrature {
 SimulationResult simulate(const VehicleModel& model, Controller& controller, const StateVector& x0, double t0,
                           double tEnd, double sampleInterval, const IntegratorOptions& options,
                           const SensitivityOptions* sensitivity) {
-  options.validate();
   if (!(sampleInterval > 0)) throw std::invalid_argument("output.sample_interval: must be positive");
   if (!(tEnd > t0)) throw std::invalid_argument("duration: must be positive");
+  const long n = static_cast<long>(std::ceil((tEnd - t0) / sampleInterval - 1e-9));
+  std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(n) + 1);
+  for (long k = 0; k < n; ++k)
+    if (const double t = t0 + static_cast<double>(k) * sampleInterval; t < tEnd) times.push_back(t);
+  times.push_back(tEnd);
+  return simulate(model, controller, x0, times, options, sensitivity);
+}
+
+SimulationResult simulate(const VehicleModel& model, Controller& controller, const StateVector& x0,
+                          const std::vector<double>& times, const IntegratorOptions& options,
+                          const SensitivityOptions* sensitivity) {
+  options.validate();
+  if (times.size() < 2) throw std::invalid_argument("simulate: at least two sample times are needed");
+  for (std::size_t i = 1; i < times.size(); ++i)
+    if (!(times[i] > times[i - 1])) throw std::invalid_argument("simulate: sample times must increase");
+  const double t0 = times.front(), tEnd = times.back();
 
   SimulationResult result;
   UserData data{&model, &controller, {}, StateVector::Zero(), StateVector::Zero(), {}, {}};
@@ -409,7 +426,18 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
   std::vector<int> fired(static_cast<std::size_t>(std::max(nEvents, 1)));
 
   // Forward sensitivities (CVODES, staggered corrector).
-  const int Ns = sensitivity ? static_cast<int>(sensitivity->coefficients.size()) : 0;
+  const int Nc = sensitivity ? static_cast<int>(sensitivity->coefficients.size()) : 0;
+  const int Ns = sensitivity ? Nc + static_cast<int>(sensitivity->initialStates.size()) : 0;
+  // The ODE row of each initial-state parameter.
+  std::vector<int> initialRow;
+  if (sensitivity)
+    for (int k : sensitivity->initialStates) {
+      const int* it = std::find(kOdeToState, kOdeToState + kOde, k);
+      if (it == kOdeToState + kOde)
+        throw std::invalid_argument("sensitivity: initial state " + std::to_string(k) +
+                                    " is not an integrated state (x0 and y0 are not)");
+      initialRow.push_back(int(it - kOdeToState));
+    }
   if (Ns > 0) {
     for (const auto& key : sensitivity->coefficients) data.parameters.emplace_back(model, key);
     for (int i = 0; i < kOde; ++i) data.floor[std::size_t(i)] = at[i] / options.relativeTolerance;
@@ -417,6 +445,7 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
     cv.yS = N_VCloneVectorArray(Ns, cv.y);
     cv.ySdense = N_VCloneVectorArray(Ns, cv.y);
     for (int j = 0; j < Ns; ++j) N_VConst(0.0, cv.yS[j]);  // the initial state does not depend on c'
+    for (int j = Nc; j < Ns; ++j) N_VGetArrayPointer(cv.yS[j])[initialRow[std::size_t(j - Nc)]] = 1.0;
     check(CVodeSensInit(cv.mem, Ns, CV_STAGGERED, sensitivityRhs, cv.yS), "CVodeSensInit");
     // Tolerances of s_j from the states' by the coefficient's magnitude (|c'|, or 1e-3, a
     // typical prime coefficient, for one at zero): the error in c' s_j is held to the states'.
@@ -425,6 +454,7 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
       const double c = std::abs(model.set().get(key));
       pbar.push_back(c > 0 ? c : 1e-3);
     }
+    for (int row : initialRow) pbar.push_back(std::abs(x0[kOdeToState[row]]) + data.floor[std::size_t(row)]);
     check(CVodeSetSensParams(cv.mem, nullptr, pbar.data(), nullptr), "CVodeSetSensParams");
     check(CVodeSensEEtolerances(cv.mem), "CVodeSensEEtolerances");
     check(CVodeSetSensErrCon(cv.mem, sensitivity->errorControl ? SUNTRUE : SUNFALSE), "CVodeSetSensErrCon");
@@ -434,6 +464,7 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
     }
     result.sensitivities.emplace();
     result.sensitivities->coefficients = sensitivity->coefficients;
+    result.sensitivities->initialStates = sensitivity->initialStates;
   }
   StepPolynomial step(cv.mem, cv.dense);
   std::optional<SensitivityPolynomial> sens;
@@ -473,8 +504,9 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
                                                                            : sensitivitiesAt(t));
   };
   if (Ns > 0) {
-    const SensitivityMatrix zero = SensitivityMatrix::Zero(idx::count, Ns);
-    record(t0, x0, &zero);
+    SensitivityMatrix initial = SensitivityMatrix::Zero(idx::count, Ns);
+    for (int j = Nc; j < Ns; ++j) initial(sensitivity->initialStates[std::size_t(j - Nc)], j) = 1.0;
+    record(t0, x0, &initial);
   } else {
     record(t0, x0);
   }
@@ -517,10 +549,10 @@ SimulationResult simulate(const VehicleModel& model, Controller& controller, con
 
   // One step at a time (CV_ONE_STEP): the samples that fall inside each step are interpolated
   // from its polynomial, and the position quadrature follows the steps.
-  const long nSamples = static_cast<long>(std::ceil((tEnd - t0) / sampleInterval - 1e-9));
+  const long nSamples = static_cast<long>(times.size()) - 1;
   result.samples.reserve(static_cast<std::size_t>(nSamples) + 2);
   if (Ns > 0) result.sensitivities->samples.reserve(static_cast<std::size_t>(nSamples) + 2);
-  auto sampleTime = [&](long k) { return std::min(tEnd, t0 + static_cast<double>(k) * sampleInterval); };
+  auto sampleTime = [&](long k) { return times[std::size_t(k)]; };
   auto nearly = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)); };
   // The samples due before t (and at t when `atT`), interpolated from the last step.
   long k = 1, stepsSinceSample = 0;

@@ -180,9 +180,9 @@ std::array<double, co::kVarCount> motionVariables(const VehicleModel& model, con
   val[int(co::Var::abs_q)] = std::abs(q);
   val[int(co::Var::abs_r)] = std::abs(r);
   val[int(co::Var::Ucf)] = std::sqrt(v * v + w * w);
-  val[int(co::Var::dr)] = x[idx::dr];
-  val[int(co::Var::ds)] = x[idx::ds];
-  val[int(co::Var::db)] = x[idx::db];
+  val[int(co::Var::dr)] = cmd.prescribed ? cmd.rudder : x[idx::dr];
+  val[int(co::Var::ds)] = cmd.prescribed ? cmd.sternPlanes : x[idx::ds];
+  val[int(co::Var::db)] = cmd.prescribed ? cmd.bowPlanes : x[idx::db];
   val[int(co::Var::eta1)] = eta1;
   return val;
 }
@@ -250,6 +250,10 @@ void stateDerivative(const VehicleModel& model, Workspace& ws, const double* x, 
   // Actuators: first-order lag towards the saturated demand, rate-limited. Continuous in
   // the state, so the integrator needs no special handling.
   const double demand[3] = {cmd.rudder, cmd.sternPlanes, cmd.bowPlanes};
+  if (cmd.prescribed) {
+    xdot[idx::dr] = xdot[idx::ds] = xdot[idx::db] = 0;
+    return;
+  }
   const auto& act = model.actuators();
   for (int i = 0; i < 3; ++i) {
     const auto& a = act[i];

@@ -97,12 +97,17 @@ struct SensitivityOptions {
   /// from the end of a run (a steady turn) needs only the last ones, and a long run's thousands of
   /// matrices cost more than the sensitivities themselves.
   double samplesFrom = -std::numeric_limits<double>::infinity();
+  /// Also the sensitivities to the initial values of these states (idx:: indices of the integrated
+  /// states: not x0, y0, whose sensitivities are the identity and the integral of the others'):
+  /// multiple shooting's ∂x(t)/∂x(t0) (issue 20). Their columns follow the coefficients'.
+  std::vector<int> initialStates;
 };
 
 using SensitivityMatrix = Eigen::Matrix<double, idx::count, Eigen::Dynamic>;
 
 struct TrajectorySensitivities {
   std::vector<std::string> coefficients;
+  std::vector<int> initialStates;  ///< the columns after the coefficients'
   /// ∂x/∂c' at each sample time (columns: coefficients); empty before SensitivityOptions::samplesFrom.
   std::vector<SensitivityMatrix> samples;
   /// At each event: the total derivative of the event state, dx(t_e)/dc' = ∂x/∂c' + ẋ dt_e/dc'
@@ -124,6 +129,12 @@ struct SimulationResult {
 /// of the coefficients).
 SimulationResult simulate(const VehicleModel& model, Controller& controller, const StateVector& x0, double t0,
                           double tEnd, double sampleInterval, const IntegratorOptions& options = {},
+                          const SensitivityOptions* sensitivity = nullptr);
+
+/// The same with the samples at the given times (strictly increasing; times.front() is the
+/// initial time, times.back() the final one): a recorded trial's own sample times.
+SimulationResult simulate(const VehicleModel& model, Controller& controller, const StateVector& x0,
+                          const std::vector<double>& times, const IntegratorOptions& options = {},
                           const SensitivityOptions* sensitivity = nullptr);
 
 /// Straight, level flight at speed U [m/s] with actuators at zero: the usual initial state.

@@ -37,6 +37,10 @@ struct Commands {
   double sternPlanes = 0;   ///< δs demanded [rad], + trailing edge down
   double bowPlanes = 0;     ///< δb demanded [rad], + trailing edge down
   double commandSpeed = 0;  ///< u_c [m/s]: the steady straight-ahead speed of the propulsion setting
+  /// The demands are the deflections themselves (a trial's recorded angles, issue 20): the forces
+  /// take them in place of the actuator states, which are then held (their kinks at every record
+  /// sample would only cost integration steps). Off: the actuator model (lag, rate and angle limits).
+  bool prescribed = false;
 };
 
 /// Forces and moments about the origin, body axes, by source [N, N m].
