@@ -26,6 +26,7 @@ void addGeometryCommand(CLI::App& app, Commands& commands);      ///< geometry
 void addCaptiveCommand(CLI::App& app, Commands& commands);       ///< captive
 void addPipelineCommands(CLI::App& app, Commands& commands);     ///< run, report
 void addDatabaseCommand(CLI::App& app, Commands& commands);      ///< db check, db export
+void addIdentifyCommand(CLI::App& app, Commands& commands);      ///< identify
 
 /// Messages printed on the console: information on stdout, progress on one stderr line that
 /// updates in place, warnings on stderr.

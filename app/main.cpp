@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   manta::app::addCaptiveCommand(app, commands);
   manta::app::addPipelineCommands(app, commands);
   manta::app::addDatabaseCommand(app, commands);
+  manta::app::addIdentifyCommand(app, commands);
   // A malformed or out-of-range argument is bad input like any other: exit status 2 (CLI11's own
   // codes would be 100–110); --help exits 0.
   try {

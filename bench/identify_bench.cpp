@@ -32,8 +32,8 @@ const Setup& setup() {
     o.approachTime = 2;
     o.sampleInterval = 0.1;
     const double d = kRadPerDeg;
-    const std::array<double, kChannelCount> sigma = {0.2,      0.2,      0.05,     0.05 * d, 0.05 * d, 0.1 * d,
-                                                     0.01,     0.01,     0.01,     0.05 * d, 0.05 * d, 0.05 * d};
+    const std::array<double, kChannelCount> sigma = {0.2,  0.2,  0.05, 0.05 * d, 0.05 * d, 0.1 * d,
+                                                     0.01, 0.01, 0.01, 0.05 * d, 0.05 * d, 0.05 * d};
     std::mt19937_64 rng(600);
     const eom::SimulationResult runs[3] = {zigzag(model, ZigzagPlane::Horizontal, 20 * d, 20 * d, 6, o).simulation,
                                            zigzag(model, ZigzagPlane::Horizontal, 10 * d, 10 * d, 6, o).simulation,
@@ -47,7 +47,8 @@ const Setup& setup() {
       s.trials.push_back(trialFromSimulation(sim, sigma, &rng, names[k]));
     }
     s.start = s.truth;
-    for (std::size_t j = 0; j < s.free.size(); ++j) s.start.set(s.free[j], s.truth.get(s.free[j]) * (j % 2 ? 0.7 : 1.3));
+    for (std::size_t j = 0; j < s.free.size(); ++j)
+      s.start.set(s.free[j], s.truth.get(s.free[j]) * (j % 2 ? 0.7 : 1.3));
     return s;
   }();
   return s;

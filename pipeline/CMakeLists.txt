@@ -10,7 +10,8 @@ add_library(manta_pipeline
   src/vehicle_properties.cpp
   src/uncertainty.cpp
   src/propagation.cpp
-  src/design.cpp)
+  src/design.cpp
+  src/identify.cpp)
 target_include_directories(manta_pipeline PUBLIC include)
 target_link_libraries(manta_pipeline PUBLIC manta_cfd manta_maneuvers PRIVATE fmt::fmt nlohmann_json::nlohmann_json
   PkgConfig::TOMLPP Ceres::ceres)
@@ -18,3 +19,5 @@ target_link_libraries(manta_pipeline PUBLIC manta_cfd manta_maneuvers PRIVATE fm
 target_compile_definitions(manta_pipeline PRIVATE MANTA_REPORT_RENDERER="${PROJECT_SOURCE_DIR}/report/render.py")
 # The design plots (report/design_plots.py, matplotlib), run from the source tree.
 target_compile_definitions(manta_pipeline PRIVATE MANTA_DESIGN_PLOTTER="${PROJECT_SOURCE_DIR}/report/design_plots.py")
+# The identification plots (report/identify_plots.py, matplotlib), run from the source tree.
+target_compile_definitions(manta_pipeline PRIVATE MANTA_IDENTIFY_PLOTTER="${PROJECT_SOURCE_DIR}/report/identify_plots.py")

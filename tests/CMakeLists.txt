@@ -171,3 +171,18 @@ add_test(NAME cli_bad_options COMMAND ${MANTA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOU
 # The fuzzers' committed corpus (seeds and former crashes) through the same readers (fuzz/targets.hpp).
 manta_test(fuzz_corpus_test fuzz/fuzz_corpus_test.cpp)
 target_link_libraries(fuzz_corpus_test PRIVATE manta_fuzz_targets)
+
+# manta identify (issue 20): a trial made by manta turn (its time series is a trial file) identifies
+# two coefficients of the set it came from, with the plots and the report; a malformed trial is
+# refused with its file, line and column (exit status 2).
+set(NPS ${PROJECT_SOURCE_DIR}/data/vehicles/nps_auv2.json)
+set(SIGMAS "x0_m=0.2,y0_m=0.2,z0_m=0.05,phi_deg=0.05,theta_deg=0.05,psi_deg=0.1,u_m_s=0.01,v_m_s=0.01,w_m_s=0.01,p_deg_s=0.05,q_deg_s=0.05,r_deg_s=0.05")
+add_test(NAME cli_identify_runs
+  COMMAND sh -c "rm -rf identify_cli && $<TARGET_FILE:manta> turn ${NPS} --rudder 15 --duration 40 --sample 0.1 --out identify_cli/turn > /dev/null && $<TARGET_FILE:manta> zigzag ${NPS} --rudder 20 --switch 20 --executes 4 --duration 60 --sample 0.1 --out identify_cli/zigzag > /dev/null && $<TARGET_FILE:manta> identify ${NPS} --trajectory identify_cli/turn/turning_circle.csv --trajectory identify_cli/zigzag/zigzag.csv --sigma ${SIGMAS} --free Yv,Nr --out identify_cli/out > identify_cli/log.txt && grep -q 'ignored columns U_m_s, beta_deg, dr_cmd_deg, ds_cmd_deg' identify_cli/log.txt && test -s identify_cli/out/set.json && test -s identify_cli/out/changes.csv && test -s identify_cli/out/trial1_turning_circle_channels.png && test -s identify_cli/out/trial2_zigzag_residuals.png && test -s identify_cli/out/correlation.png && grep -q '| Yv |' identify_cli/out/report.md"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli_identify_runs PROPERTIES TIMEOUT 600)
+add_test(NAME cli_identify_bad_trial
+  COMMAND sh -c "$<TARGET_FILE:manta> identify ${NPS} --trajectory ${CMAKE_CURRENT_SOURCE_DIR}/app/identify/bad_value.csv --free Yv --out identify_bad --no-plots 2>&1 | grep -q 'bad_value.csv: line 5, column psi_deg: \"oops\" is not a number'")
+add_test(NAME cli_identify_bad_trial_exit
+  COMMAND manta identify ${NPS} --trajectory ${CMAKE_CURRENT_SOURCE_DIR}/app/identify/bad_value.csv --free Yv --out identify_bad --no-plots)
+set_tests_properties(cli_identify_bad_trial_exit PROPERTIES WILL_FAIL TRUE)

@@ -6,7 +6,6 @@
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <atomic>
-#include <thread>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -14,6 +13,7 @@
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
+#include <thread>
 
 #include "manta/coefficients/terms.hpp"
 #include "manta/common/units.hpp"
@@ -46,8 +46,8 @@ namespace {
 
 // A segment's initial state, the parameter block of multiple shooting: the ten integrated
 // motion states, then the horizontal position when the trials measure it.
-constexpr int kStateOf[12] = {ix::u,   ix::v,     ix::w,   ix::p,  ix::q,  ix::r,
-                              ix::z0,  ix::phi,   ix::theta, ix::psi, ix::x0, ix::y0};
+constexpr int kStateOf[12] = {ix::u,  ix::v,   ix::w,     ix::p,   ix::q,  ix::r,
+                              ix::z0, ix::phi, ix::theta, ix::psi, ix::x0, ix::y0};
 constexpr int kIntegrated = 10;
 
 double wrap(double a) { return std::remainder(a, 2 * std::numbers::pi); }
@@ -128,8 +128,8 @@ class SegmentModel {
       eom::SensitivityOptions so;
       so.coefficients = P_.free;
       so.initialStates.assign(kStateOf, kStateOf + kIntegrated);
-      sim_ = eom::simulate(model, controls, blockState(P_, seg_, s), times_, P_.integrator,
-                           sensitivities ? &so : nullptr);
+      sim_ =
+          eom::simulate(model, controls, blockState(P_, seg_, s), times_, P_.integrator, sensitivities ? &so : nullptr);
       return sim_.status.ok() && sim_.samples.size() == times_.size();
     } catch (const std::exception&) {
       return false;  // e.g. a mass matrix no longer positive definite: an infeasible step
@@ -168,6 +168,21 @@ class SegmentIntegrations : public ceres::EvaluationCallback {
   int threads_;
 };
 
+class ProgressCallback : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const MessageHandler& messages, int total) : messages_(messages), total_(total) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    notify(messages_, MessageLevel::Progress,
+           fmt::format("identify: iteration {}, cost {:.6g}, step {:.3g}", it.iteration, it.cost, it.step_norm),
+           it.iteration, total_);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const MessageHandler& messages_;
+  int total_;
+};
+
 // The measured channels of one sample, weighted by their noise.
 class SampleCost : public ceres::CostFunction {
  public:
@@ -196,7 +211,8 @@ class SampleCost : public ceres::CostFunction {
       for (int b = 0; b < 2; ++b) {
         if (!jac[b]) continue;
         const int width = b == 0 ? P_.block : P_.nc, offset = b == 0 ? 0 : P_.block;
-        for (int m = 0; m < width; ++m) jac[b][q * std::size_t(width) + m] = have ? J(info.state, offset + m) / sd : 0.0;
+        for (int m = 0; m < width; ++m)
+          jac[b][q * std::size_t(width) + m] = have ? J(info.state, offset + m) / sd : 0.0;
       }
     }
     return true;
@@ -264,7 +280,7 @@ class PriorCost : public ceres::CostFunction {
 };
 
 // The prior standard deviation of a starting value: the set's own uncertainty (fit standard error
-// and discretisation uncertainty combined), else a fraction of the value.
+// and discretisation uncertainty combined), at least a fraction of the value (options.priorSpread).
 double priorSd(const co::CoefficientSet& set, const std::string& key, const IdentificationOptions& o) {
   const auto it = set.coefficients.find(key);
   const double value = it == set.coefficients.end() ? 0.0 : it->second.value;
@@ -274,20 +290,14 @@ double priorSd(const co::CoefficientSet& set, const std::string& key, const Iden
     if (it->second.uNum) var += *it->second.uNum * *it->second.uNum;
   }
   const double spread = std::max(o.priorSpread * std::abs(value), o.priorFloor);
-  return var > 0 ? std::sqrt(var) : spread;
+  return std::max(std::sqrt(var), spread);
 }
 
 // Information on the coefficients (the first nc columns of J) once the other parameters are
 // eliminated: H_cc − H_cs H_ss⁻¹ H_sc with H = JᵀJ.
-Eigen::MatrixXd coefficientInformation(const ceres::CRSMatrix& crs, int nc) {
-  Eigen::SparseMatrix<double, Eigen::RowMajor> J(crs.num_rows, crs.num_cols);
-  std::vector<Eigen::Triplet<double>> triplets;
-  for (int i = 0; i < crs.num_rows; ++i)
-    for (int k = crs.rows[std::size_t(i)]; k < crs.rows[std::size_t(i) + 1]; ++k)
-      triplets.emplace_back(i, crs.cols[std::size_t(k)], crs.values[std::size_t(k)]);
-  J.setFromTriplets(triplets.begin(), triplets.end());
+Eigen::MatrixXd coefficientInformation(const Eigen::SparseMatrix<double, Eigen::RowMajor>& J, int nc) {
   const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(J.transpose()) * J;
-  const int ns = crs.num_cols - nc;
+  const int ns = int(J.cols()) - nc;
   const Eigen::MatrixXd Hcc = Eigen::MatrixXd(H.topLeftCorner(nc, nc));
   if (ns == 0) return Hcc;
   Eigen::SparseMatrix<double> Hss = H.bottomRightCorner(ns, ns);
@@ -302,6 +312,16 @@ Eigen::MatrixXd coefficientInformation(const ceres::CRSMatrix& crs, int nc) {
   const Eigen::MatrixXd X = ldlt.solve(Hsc);
   Eigen::MatrixXd I = Hcc - Hsc.transpose() * X;
   return 0.5 * (I + I.transpose());
+}
+
+Eigen::MatrixXd coefficientInformation(const ceres::CRSMatrix& crs, int nc) {
+  Eigen::SparseMatrix<double, Eigen::RowMajor> J(crs.num_rows, crs.num_cols);
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (int i = 0; i < crs.num_rows; ++i)
+    for (int k = crs.rows[std::size_t(i)]; k < crs.rows[std::size_t(i) + 1]; ++k)
+      triplets.emplace_back(i, crs.cols[std::size_t(k)], crs.values[std::size_t(k)]);
+  J.setFromTriplets(triplets.begin(), triplets.end());
+  return coefficientInformation(J, nc);
 }
 
 struct PseudoInverse {
@@ -346,33 +366,90 @@ Eigen::MatrixXd correlationOf(const Eigen::MatrixXd& C) {
   return s.cwiseInverse().asDiagonal() * C * s.cwiseInverse().asDiagonal();
 }
 
-// The information a trial record gives on the coefficients from a known initial state (single
-// shooting): Σ (∂y/∂c)ᵀ (∂y/∂c) / σ² over its measured samples.
-Eigen::MatrixXd singleShootingInformation(const co::CoefficientSet& set, const Trial& trial,
-                                          const std::vector<std::string>& free, const eom::IntegratorOptions& io) {
-  const eom::VehicleModel model(set);
-  TrialControls controls(trial);
-  eom::SensitivityOptions so;
-  so.coefficients = free;
-  const auto sim =
-      eom::simulate(model, controls, trialState(trial, 0, eom::straightAhead(trial.commandSpeed[0])), trial.t, io, &so);
-  const int nc = int(free.size());
-  Eigen::MatrixXd I = Eigen::MatrixXd::Zero(nc, nc);
-  if (!sim.status.ok()) return I;
-  for (std::size_t i = 0; i < sim.samples.size(); ++i)
-    for (int c = 0; c < kChannelCount; ++c) {
-      if (!trial.measured[std::size_t(c)]) continue;
-      const Eigen::RowVectorXd row =
-          sim.sensitivities->samples[i].row(trialChannels()[std::size_t(c)].state) / trial.sigma[std::size_t(c)];
-      I += row.transpose() * row;
+// Cuts each gap-free piece of a trial into segments of about options.segmentDuration (appended to
+// `segments`), with the sample index of each piece's start and the index of its first segment.
+void cutSegments(const Trial& tr, const IdentificationOptions& options, std::vector<Segment>& segments,
+                 std::vector<std::size_t>& pieceStarts, std::vector<int>& pieceFirstSegment) {
+  if (tr.rudder.size() != tr.size() || tr.commandSpeed.size() != tr.size())
+    throw std::invalid_argument("identify: trial " + tr.file + " has controls of the wrong length");
+  auto starts = trialPieces(tr, options.gapFactor);
+  starts.push_back(tr.size());
+  for (std::size_t p = 0; p + 1 < starts.size(); ++p) {
+    const std::size_t a = starts[p], e = starts[p + 1] - 1;  // samples a..e
+    if (e < a + 1) continue;                                 // a lone sample between gaps: nothing to integrate
+    pieceStarts.push_back(a);
+    pieceFirstSegment.push_back(int(segments.size()));
+    const double span = tr.t[e] - tr.t[a];
+    const int n = std::max(1, int(std::lround(span / options.segmentDuration)));
+    std::size_t from = a;
+    for (int k = 1; k <= n && from < e; ++k) {
+      std::size_t to = e;
+      if (k < n) {
+        const double target = tr.t[a] + span * k / n;
+        to = std::size_t(std::lower_bound(tr.t.begin() + long(from), tr.t.begin() + long(e), target) - tr.t.begin());
+        to = std::clamp(to, from + 1, e);
+      }
+      segments.push_back({&tr, from, to, to < e});
+      from = to;
     }
-  return I;
+    segments.back().chained = false;
+  }
+}
+
+// The multiple-shooting information a planned trial would give on the coefficients, at the set's
+// values and the run's own states at the segment starts: the same segments, weights and
+// continuity as the identification (no robust loss), the segment states eliminated.
+Eigen::MatrixXd plannedInformation(const Shooting& P, const Trial& trial, const eom::SimulationResult& run,
+                                   const IdentificationOptions& options, const double* c) {
+  std::vector<Segment> segments;
+  std::vector<std::size_t> starts;
+  std::vector<int> first;
+  cutSegments(trial, options, segments, starts, first);
+  const int nseg = int(segments.size()), ncol = P.nc + nseg * P.block;
+  std::vector<Eigen::Triplet<double>> triplets;
+  int row = 0;
+  for (int k = 0; k < nseg; ++k) {
+    const Segment& seg = segments[std::size_t(k)];
+    SegmentModel model(P, seg);
+    std::vector<double> s(std::size_t(P.block));
+    for (int m = 0; m < P.block; ++m) s[std::size_t(m)] = run.samples[seg.first].x[kStateOf[m]];
+    const int col = P.nc + k * P.block;
+    eom::StateVector x;
+    Eigen::MatrixXd J;
+    auto put = [&](int r, int st, double scale) {
+      for (int m = 0; m < P.block; ++m) triplets.emplace_back(r, col + m, J(st, m) / scale);
+      for (int j = 0; j < P.nc; ++j) triplets.emplace_back(r, j, J(st, P.block + j) / scale);
+    };
+    const std::size_t samples = seg.last - seg.first + (seg.chained ? 0 : 1);
+    for (std::size_t i = 0; i < samples; ++i) {
+      if (!model.sample(s.data(), c, i, x, &J)) return Eigen::MatrixXd::Zero(P.nc, P.nc);
+      for (int ch = 0; ch < kChannelCount; ++ch)
+        if (trial.measured[std::size_t(ch)])
+          put(row++, trialChannels()[std::size_t(ch)].state, trial.sigma[std::size_t(ch)]);
+    }
+    if (!seg.chained) continue;
+    if (!model.sample(s.data(), c, seg.last - seg.first, x, &J)) return Eigen::MatrixXd::Zero(P.nc, P.nc);
+    for (int m = 0; m < P.block; ++m) {
+      const double scale = P.continuityScale[std::size_t(m)];
+      put(row, kStateOf[m], scale);
+      triplets.emplace_back(row++, col + P.block + m, -1.0 / scale);
+    }
+  }
+  Eigen::SparseMatrix<double, Eigen::RowMajor> Jall(row, ncol);
+  Jall.setFromTriplets(triplets.begin(), triplets.end());
+  return coefficientInformation(Jall, P.nc);
 }
 
 // Candidate maneuvers to separate what the trials cannot, flown with the estimate at the trials'
 // speed and measured like the first trial.
-std::vector<std::pair<std::string, Trial>> candidateManeuvers(const co::CoefficientSet& set, const Trial& like) {
-  std::vector<std::pair<std::string, Trial>> out;
+struct Candidate {
+  std::string name;
+  Trial trial;
+  eom::SimulationResult run;
+};
+
+std::vector<Candidate> candidateManeuvers(const co::CoefficientSet& set, const Trial& like) {
+  std::vector<Candidate> out;
   const eom::VehicleModel model(set);
   ManeuverOptions mo;
   mo.speed = like.commandSpeed.front();
@@ -380,16 +457,24 @@ std::vector<std::pair<std::string, Trial>> candidateManeuvers(const co::Coeffici
   for (std::size_t i = 1; i < like.size(); ++i) steps.push_back(like.t[i] - like.t[i - 1]);
   std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
   mo.sampleInterval = steps[steps.size() / 2];
-  mo.duration = 200;
+  mo.duration = 100;
   mo.approachTime = 5;
   auto add = [&](const std::string& name, const eom::SimulationResult& sim) {
-    if (sim.status.ok() && sim.samples.size() > 3) out.emplace_back(name, trialFromSimulation(sim, like.sigma, nullptr, name));
+    if (!sim.status.ok() || sim.samples.size() < 4) return;
+    // Replayed as a record, so that the run is what the identification's model makes of it.
+    Trial trial = trialFromSimulation(sim, like.sigma, nullptr, name);
+    TrialControls controls(trial);
+    auto replay = eom::simulate(model, controls, sim.samples.front().x, trial.t);
+    if (replay.status.ok())
+      out.push_back({name, trialFromSimulation(replay, like.sigma, nullptr, name), std::move(replay)});
   };
   const double rMax = model.maxRudder(), deg = kRadPerDeg;
   try {
     if (rMax > 0) {
-      add("20/20 zig-zag", zigzag(model, ZigzagPlane::Horizontal, std::min(20 * deg, rMax), 20 * deg, 4, mo).simulation);
-      add("10/10 zig-zag", zigzag(model, ZigzagPlane::Horizontal, std::min(10 * deg, rMax), 10 * deg, 4, mo).simulation);
+      add("20/20 zig-zag",
+          zigzag(model, ZigzagPlane::Horizontal, std::min(20 * deg, rMax), 20 * deg, 4, mo).simulation);
+      add("10/10 zig-zag",
+          zigzag(model, ZigzagPlane::Horizontal, std::min(10 * deg, rMax), 10 * deg, 4, mo).simulation);
       add("turning circle at 10 deg rudder", turningCircle(model, std::min(10 * deg, rMax), mo).simulation);
       add("turning circle at 30 deg rudder", turningCircle(model, std::min(30 * deg, rMax), mo).simulation);
       add("pull-out from 20 deg rudder", pullOut(model, std::min(20 * deg, rMax), 100, 100, mo).simulation[0]);
@@ -462,35 +547,8 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
   std::vector<Segment> segments;
   std::vector<std::vector<std::size_t>> pieceStarts(trials.size());
   std::vector<std::vector<int>> pieceFirstSegment(trials.size());
-  for (std::size_t ti = 0; ti < trials.size(); ++ti) {
-    const Trial& tr = trials[ti];
-    if (tr.rudder.size() != tr.size() || tr.commandSpeed.size() != tr.size())
-      throw std::invalid_argument("identify: trial " + tr.file + " has controls of the wrong length");
-    auto starts = trialPieces(tr, options.gapFactor);
-    starts.push_back(tr.size());
-    for (std::size_t p = 0; p + 1 < starts.size(); ++p) {
-      const std::size_t a = starts[p], e = starts[p + 1] - 1;  // samples a..e
-      if (e < a + 1) continue;  // a lone sample between gaps: nothing to integrate
-      pieceStarts[ti].push_back(a);
-      pieceFirstSegment[ti].push_back(int(segments.size()));
-      const double span = tr.t[e] - tr.t[a];
-      const int n = std::max(1, int(std::lround(span / options.segmentDuration)));
-      std::size_t from = a;
-      for (int k = 1; k <= n; ++k) {
-        std::size_t to = e;
-        if (k < n) {
-          const double target = tr.t[a] + span * k / n;
-          to = std::size_t(std::lower_bound(tr.t.begin() + long(from), tr.t.begin() + long(e), target) - tr.t.begin());
-          to = std::clamp(to, from + 1, e);
-        }
-        if (to <= from) break;
-        segments.push_back({&tr, from, to, to < e});
-        from = to;
-        if (from >= e) break;
-      }
-      segments.back().chained = false;
-    }
-  }
+  for (std::size_t ti = 0; ti < trials.size(); ++ti)
+    cutSegments(trials[ti], options, segments, pieceStarts[ti], pieceFirstSegment[ti]);
   if (segments.empty()) throw std::invalid_argument("identify: the trials have no two consecutive samples");
 
   // Starting values: the free coefficients from the set; each segment's state from the measured
@@ -520,7 +578,8 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
   for (const auto& seg : segments) models.push_back(std::make_unique<SegmentModel>(P, seg));
   std::vector<SegmentModel*> modelPointers;
   std::vector<double*> statePointers;
-  for (std::size_t k = 0; k < segments.size(); ++k) modelPointers.push_back(models[k].get()), statePointers.push_back(s[k].data());
+  for (std::size_t k = 0; k < segments.size(); ++k)
+    modelPointers.push_back(models[k].get()), statePointers.push_back(s[k].data());
   SegmentIntegrations integrations(modelPointers, statePointers, c.data(), options.threads);
   ceres::Problem::Options po;
   po.evaluation_callback = &integrations;
@@ -562,6 +621,11 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
   so.gradient_tolerance = 1e-20;
   so.parameter_tolerance = 1e-12;
   so.logging_type = ceres::SILENT;
+  ProgressCallback progress(options.messages, options.maxIterations);
+  so.callbacks.push_back(&progress);
+  notify(options.messages, MessageLevel::Info,
+         fmt::format("identify: {} coefficients, {} segments of about {:g} s, {} residuals\n", P.nc, segments.size(),
+                     options.segmentDuration, residuals));
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
 
@@ -576,7 +640,8 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
   sm.residuals = residuals;
   sm.parameters = P.nc + int(segments.size()) * P.block;
   sm.chiSquarePerDof = 2 * summary.final_cost / std::max(1, residuals - sm.parameters);
-  if (!summary.IsSolutionUsable()) throw std::runtime_error("identify: Ceres found no usable solution: " + sm.ceresReport);
+  if (!summary.IsSolutionUsable())
+    throw std::runtime_error("identify: Ceres found no usable solution: " + sm.ceresReport);
 
   // The information on the coefficients from the trials (segment states eliminated), then with
   // the priors.
@@ -618,11 +683,15 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
     out.stderr_ = ic.standardError;
     out.uNum.reset();
     out.uNumMethod.clear();
-    out.source = fmt::format("identified from free-running trials ({}) by multiple shooting, manta identify; was {:.6g}",
-                             files, ic.initial);
+    out.source = fmt::format(
+        "identified from free-running trials ({}) by multiple shooting, manta identify; was {:.6g}", files, ic.initial);
     out.covariance.clear();
     for (int k = 0; k < P.nc; ++k) out.covariance[P.free[std::size_t(k)]] = result.covariance(j, k);
   }
+  // The starting fits' covariances with an identified coefficient no longer hold.
+  for (auto& [key, coef] : result.set.coefficients)
+    if (std::find(P.free.begin(), P.free.end(), key) == P.free.end())
+      for (const auto& f : P.free) coef.covariance.erase(f);
   result.set.notes.push_back(fmt::format(
       "manta identify: {} of {} coefficients changed by more than 2 standard errors, from {} ({} segments, chi2/dof "
       "{:.3g}, {})",
@@ -639,14 +708,14 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
   if (options.suggestManeuvers && !result.inseparable.empty()) {
     const auto candidates = candidateManeuvers(result.set, trials.front());
     std::vector<Eigen::MatrixXd> Icand;
-    for (const auto& cand : candidates) Icand.push_back(singleShootingInformation(result.set, cand.second, P.free, P.integrator));
+    for (const auto& cand : candidates) Icand.push_back(plannedInformation(P, cand.trial, cand.run, options, c.data()));
     for (auto& pair : result.inseparable) {
       const int a = int(std::find(P.free.begin(), P.free.end(), pair.a) - P.free.begin());
       const int b = int(std::find(P.free.begin(), P.free.end(), pair.b) - P.free.begin());
       double best = std::abs(pair.correlation);
       for (std::size_t q = 0; q < candidates.size(); ++q) {
         const double rho = correlationOf(pseudoInverse(Idata + Icand[q]).covariance)(a, b);
-        if (std::abs(rho) < best) best = std::abs(rho), pair.maneuver = candidates[q].first, pair.correlationWith = rho;
+        if (std::abs(rho) < best) best = std::abs(rho), pair.maneuver = candidates[q].name, pair.correlationWith = rho;
       }
     }
   }
@@ -656,8 +725,9 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
         "combination of the two, not each.",
         pair.a, pair.b, pair.correlation, options.correlationBound);
     if (!pair.maneuver.empty())
-      s1 += fmt::format(" Adding a {} (simulated with the estimate, measured like the first trial) would bring it to {:+.3f}.",
-                        pair.maneuver, pair.correlationWith);
+      s1 += fmt::format(
+          " Adding a {} (simulated with the estimate, measured like the first trial) would bring it to {:+.3f}.",
+          pair.maneuver, pair.correlationWith);
     result.statements.push_back(s1);
   }
   for (const auto& ic : result.coefficients)
@@ -667,9 +737,10 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
           "starting value.",
           ic.key, ic.dataStandardError, ic.priorSd));
   if (result.informationCondition > 1e8)
-    result.statements.push_back(fmt::format("The trials' information matrix is ill-conditioned (condition {:.3g} at unit "
-                                            "diagonal).",
-                                            result.informationCondition));
+    result.statements.push_back(
+        fmt::format("The trials' information matrix is ill-conditioned (condition {:.3g} at unit "
+                    "diagonal).",
+                    result.informationCondition));
   if (sm.chiSquarePerDof > 2 || sm.chiSquarePerDof < 0.5)
     result.statements.push_back(fmt::format(
         "The weighted residuals are {:.2f} times the stated noise (chi2/dof {:.3g}): the noise levels or the model "

@@ -103,8 +103,8 @@ Trial parseTrial(const std::string& text, const std::string& file, const TrialRe
   std::map<std::string, double> sigma;
   std::vector<std::string> header;
   int timeColumn = -1, uColumn = -1;
-  std::vector<int> channelOf;       // per column: channel index or -1
-  std::array<int, 4> controlOf{};   // column of dr, ds, db, uc (-1 absent)
+  std::vector<int> channelOf;      // per column: channel index or -1
+  std::array<int, 4> controlOf{};  // column of dr, ds, db, uc (-1 absent)
   controlOf.fill(-1);
   static const char* kControls[4] = {"dr_deg", "ds_deg", "db_deg", "uc_m_s"};
   std::istringstream in(text);
@@ -127,11 +127,14 @@ Trial parseTrial(const std::string& text, const std::string& file, const TrialRe
         const std::string& h = header[k];
         if (std::count(header.begin(), header.end(), h) > 1)
           throw InputError(file, fmt::format("line {}, column {}", line, h), "appears twice in the header");
-        if (h == "t_s") timeColumn = int(k);
-        else if (const int c = channelIndex(h); c >= 0) channelOf[k] = c, trial.measured[std::size_t(c)] = true;
+        if (h == "t_s")
+          timeColumn = int(k);
+        else if (const int c = channelIndex(h); c >= 0)
+          channelOf[k] = c, trial.measured[std::size_t(c)] = true;
         else if (auto it = std::find(std::begin(kControls), std::end(kControls), h); it != std::end(kControls))
           controlOf[std::size_t(it - std::begin(kControls))] = int(k);
-        else trial.ignoredColumns.push_back(h);
+        else
+          trial.ignoredColumns.push_back(h);
         if (h == "u_m_s") uColumn = int(k);
       }
       if (timeColumn < 0) throw InputError(file, fmt::format("line {}", line), "the header has no t_s column");
@@ -154,7 +157,8 @@ Trial parseTrial(const std::string& text, const std::string& file, const TrialRe
     for (int j = 0; j < 4; ++j) {
       const int k = controlOf[std::size_t(j)];
       double v = 0;
-      if (k >= 0) v = number(cells[std::size_t(k)], false, file, where(std::size_t(k))) * (j < 3 ? kRadPerDeg : 1.0);
+      if (k >= 0)
+        v = number(cells[std::size_t(k)], false, file, where(std::size_t(k))) * (j < 3 ? kRadPerDeg : 1.0);
       else if (j == 3) {
         // No propulsion record: the command that holds the first measured speed.
         if (uColumn < 0)
@@ -166,14 +170,17 @@ Trial parseTrial(const std::string& text, const std::string& file, const TrialRe
     }
   }
   if (header.empty()) throw InputError(file, "", "no header line (t_s, then the measured channels)");
-  if (trial.t.size() < 3) throw InputError(file, "", fmt::format("{} samples: a trial needs at least 3", trial.t.size()));
+  if (trial.t.size() < 3)
+    throw InputError(file, "", fmt::format("{} samples: a trial needs at least 3", trial.t.size()));
   for (int c = 0; c < kChannelCount; ++c) {
     if (!trial.measured[std::size_t(c)]) continue;
     const std::string name = trialChannels()[std::size_t(c)].column;
     auto it = options.sigma.find(name);
     double s = 0;
-    if (it != options.sigma.end()) s = it->second;
-    else if (auto jt = sigma.find(name); jt != sigma.end()) s = jt->second;
+    if (it != options.sigma.end())
+      s = it->second;
+    else if (auto jt = sigma.find(name); jt != sigma.end())
+      s = jt->second;
     else
       throw InputError(file, name,
                        "no noise level for this measured channel (add a line '# sigma: " + name +

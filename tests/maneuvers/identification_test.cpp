@@ -52,7 +52,8 @@ Trial synthetic(const coefficients::CoefficientSet& truth, const eom::Simulation
 }
 
 // The start: each free coefficient 30 % off, alternately high and low.
-coefficients::CoefficientSet perturbed(const coefficients::CoefficientSet& truth, const std::vector<std::string>& keys) {
+coefficients::CoefficientSet perturbed(const coefficients::CoefficientSet& truth,
+                                       const std::vector<std::string>& keys) {
   auto s = truth;
   for (std::size_t j = 0; j < keys.size(); ++j) s.set(keys[j], truth.get(keys[j]) * (j % 2 ? 0.7 : 1.3));
   return s;
@@ -154,7 +155,7 @@ TEST(Identification, ASteadyTurnCannotSeparateYvFromYrAndAZigzagWould) {
   const auto tc = turningCircle(model, 15 * kRadPerDeg, trialOptions(truth.reference.speed, 200));
   eom::SimulationResult steady = tc.simulation;
   steady.samples.erase(steady.samples.begin(), steady.samples.begin() + 1500);  // after 150 s
-  steady.samples.resize(600);                                                      // 60 s of it
+  steady.samples.resize(600);                                                   // 60 s of it
   const Trial trial = synthetic(truth, steady, navigationNoise(), nullptr, "steady_turn");
   IdentificationOptions o;
   o.free = {"Yv", "Yr"};
@@ -215,8 +216,9 @@ TEST(TrialFile, RoundTripsAndRefusesMalformedRecordsWithLineAndColumn) {
   const std::string head = "# sigma: r_deg_s=0.05, psi_deg=0.1\nt_s,r_deg_s,psi_deg,dr_deg,uc_m_s\n";
   EXPECT_NE(message(head + "0,0,0,0,2\n0.1,0.1,x,0,2\n0.2,0,0,0,2\n").find("trial.csv: line 4, column psi_deg"),
             std::string::npos);
-  EXPECT_NE(message(head + "0,0,0,0,2\n0.1,0,0,0,2\n0.1,0,0,0,2\n").find("line 5, column t_s: time 0.1 s does not "
-                                                                        "increase"),
+  EXPECT_NE(message(head + "0,0,0,0,2\n0.1,0,0,0,2\n0.1,0,0,0,2\n")
+                .find("line 5, column t_s: time 0.1 s does not "
+                      "increase"),
             std::string::npos);
   EXPECT_NE(message(head + "0,0,0,0,2\n0.1,0,0\n0.2,0,0,0,2\n").find("line 4: 3 fields"), std::string::npos);
   EXPECT_NE(message(head + "0,0,0,0,2\n0.1,0,0,,2\n0.2,0,0,0,2\n").find("line 4, column dr_deg: no value"),

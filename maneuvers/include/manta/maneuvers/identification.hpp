@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/messages.hpp"
 #include "manta/eom/simulator.hpp"
 #include "manta/maneuvers/trial.hpp"
 
@@ -27,8 +28,11 @@ struct IdentificationOptions {
   double segmentDuration = 10;    ///< [s] multiple-shooting segment length
   double gapFactor = 2;           ///< a time step this many times the median one is a gap (splits)
   bool priors = true;             ///< the starting values as priors
-  /// Prior standard deviation where the set gives no uncertainty for a coefficient: this fraction
-  /// of its magnitude (and `priorFloor`, prime units, for one at zero).
+  /// The prior standard deviation of a starting value: the set's stated uncertainty (fit standard
+  /// error and U_num combined) but never less than this fraction of its magnitude, nor less than
+  /// `priorFloor` (prime units, for a value at zero). A fit's standard error says how well a model
+  /// matches its own captive runs, not how far the model is from the vehicle: a panel-method set's
+  /// are 1e-16 to 1e-4 while its values are off by tens of per cent.
   double priorSpread = 0.5;
   double priorFloor = 1e-4;
   enum class Loss { None, Huber, Cauchy };
@@ -45,6 +49,7 @@ struct IdentificationOptions {
   /// Suggest which extra maneuver separates what the trials cannot (simulated with the estimate).
   bool suggestManeuvers = true;
   eom::IntegratorOptions integrator{eom::IntegrationMethod::BDF, 1e-8, 1e-9, 0, 200000};
+  MessageHandler messages;  ///< progress: one message per Gauss-Newton iteration
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -52,17 +57,17 @@ struct IdentificationOptions {
 struct IdentifiedCoefficient {
   std::string key;
   double initial = 0, estimate = 0;
-  double priorSd = 0;     ///< 0 without priors
+  double priorSd = 0;  ///< 0 without priors
   double standardError = 0;
   double dataStandardError = 0;  ///< from the trials alone (infinite where they say nothing)
-  bool changed = false;   ///< moved by more than two standard errors
+  bool changed = false;          ///< moved by more than two standard errors
 };
 
 /// A pair the trials cannot separate, and the extra maneuver that would.
 struct Inseparable {
   std::string a, b;
-  double correlation = 0;  ///< in the trials' own information
-  std::string maneuver;    ///< the candidate that separates them best ("" when none was tried)
+  double correlation = 0;      ///< in the trials' own information
+  std::string maneuver;        ///< the candidate that separates them best ("" when none was tried)
   double correlationWith = 0;  ///< the pair's correlation with that maneuver added
 };
 

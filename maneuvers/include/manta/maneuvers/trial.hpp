@@ -41,8 +41,8 @@ const std::array<ChannelInfo, kChannelCount>& trialChannels();
 int channelIndex(const std::string& column);
 
 struct Trial {
-  std::string file;            ///< where it came from (messages, provenance)
-  std::vector<double> t;       ///< [s]
+  std::string file;       ///< where it came from (messages, provenance)
+  std::vector<double> t;  ///< [s]
   /// value[c][i]: channel c at sample i, SI; NaN where not recorded.
   std::array<std::vector<double>, kChannelCount> value;
   std::array<bool, kChannelCount> measured{};  ///< the channel is in the record (with a noise level)
