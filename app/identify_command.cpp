@@ -36,7 +36,7 @@ void addIdentifyCommand(CLI::App& app, Commands& commands) {
     std::vector<std::string> trajectories, free, sigma;
     double segment = 10, priorSpread = 0.5, lossScale = 3, bound = 0.99, gap = 2;
     int iterations = 50, threads = 2;
-    bool noPriors = false, noPlots = false, noSuggest = false;
+    bool noPriors = false, noPlots = false, noSuggest = false, rescale = false;
   };
   auto a = std::make_shared<Args>();
   auto* sub =
@@ -80,6 +80,8 @@ void addIdentifyCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--threads", a->threads, "threads for the segment integrations")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
+  sub->add_flag("--rescale-noise", a->rescale,
+                "when chi2/dof exceeds 2, scale the noise levels by sqrt(chi2/dof) and solve again");
   sub->add_flag("--no-suggest", a->noSuggest, "do not simulate candidate maneuvers for inseparable pairs");
   sub->add_flag("--no-plots", a->noPlots, "write the CSV/JSON/markdown only");
   commands.push_back(

@@ -68,6 +68,9 @@ struct Shooting {
   int nc = 0, block = kIntegrated;  // block = 12 when positions are estimated
   eom::IntegratorOptions integrator;
   std::array<double, 12> continuityScale{};
+  /// The factor on every stated noise level (and the continuity scales): 1, or √(χ²/dof) once the
+  /// residuals showed the stated levels too small (IdentificationOptions::rescaleNoise).
+  double noiseScale = 1;
 };
 
 co::CoefficientSet withValues(const Shooting& P, const double* c) {
@@ -128,6 +131,9 @@ class SegmentModel {
       eom::SensitivityOptions so;
       so.coefficients = P_.free;
       so.initialStates.assign(kStateOf, kStateOf + kIntegrated);
+      // The sensitivities in the error test: without it they are 1-2 % off after 20 s of a zig-zag
+      // (the record's kinks every sample), and the covariance is built from them.
+      so.errorControl = true;
       sim_ =
           eom::simulate(model, controls, blockState(P_, seg_, s), times_, P_.integrator, sensitivities ? &so : nullptr);
       return sim_.status.ok() && sim_.samples.size() == times_.size();
@@ -173,7 +179,8 @@ class ProgressCallback : public ceres::IterationCallback {
   ProgressCallback(const MessageHandler& messages, int total) : messages_(messages), total_(total) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
     notify(messages_, MessageLevel::Progress,
-           fmt::format("identify: iteration {}, cost {:.6g}, step {:.3g}", it.iteration, it.cost, it.step_norm),
+           fmt::format("identify: iteration {}, cost {:.6g}{}", it.iteration, it.cost,
+                       it.iteration == 0 || it.step_is_successful ? "" : " (step rejected)"),
            it.iteration, total_);
     return ceres::SOLVER_CONTINUE;
   }
@@ -203,7 +210,7 @@ class SampleCost : public ceres::CostFunction {
     for (std::size_t q = 0; q < channels_.size(); ++q) {
       const int c = channels_[q];
       const auto& info = trialChannels()[std::size_t(c)];
-      const double meas = tr.value[std::size_t(c)][i], sd = tr.sigma[std::size_t(c)];
+      const double meas = tr.value[std::size_t(c)][i], sd = tr.sigma[std::size_t(c)] * P_.noiseScale;
       const bool have = std::isfinite(meas);
       const double d = have ? x[info.state] - meas : 0.0;
       r[q] = (info.angle ? wrap(d) : d) / sd;
@@ -241,7 +248,7 @@ class ContinuityCost : public ceres::CostFunction {
     for (int m = 0; m < n; ++m) {
       const int st = kStateOf[m];
       const double d = x[st] - p[2][m];
-      const double scale = P_.continuityScale[std::size_t(m)];
+      const double scale = P_.continuityScale[std::size_t(m)] * P_.noiseScale;
       r[m] = (isAngle(st) ? wrap(d) : d) / scale;
       if (!jac) continue;
       if (jac[0])
@@ -425,12 +432,12 @@ Eigen::MatrixXd plannedInformation(const Shooting& P, const Trial& trial, const 
       if (!model.sample(s.data(), c, i, x, &J)) return Eigen::MatrixXd::Zero(P.nc, P.nc);
       for (int ch = 0; ch < kChannelCount; ++ch)
         if (trial.measured[std::size_t(ch)])
-          put(row++, trialChannels()[std::size_t(ch)].state, trial.sigma[std::size_t(ch)]);
+          put(row++, trialChannels()[std::size_t(ch)].state, trial.sigma[std::size_t(ch)] * P.noiseScale);
     }
     if (!seg.chained) continue;
     if (!model.sample(s.data(), c, seg.last - seg.first, x, &J)) return Eigen::MatrixXd::Zero(P.nc, P.nc);
     for (int m = 0; m < P.block; ++m) {
-      const double scale = P.continuityScale[std::size_t(m)];
+      const double scale = P.continuityScale[std::size_t(m)] * P.noiseScale;
       put(row, kStateOf[m], scale);
       triplets.emplace_back(row++, col + P.block + m, -1.0 / scale);
     }
@@ -628,10 +635,29 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
                      options.segmentDuration, residuals));
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  const int dof = std::max(1, residuals - (P.nc + int(segments.size()) * P.block));
+  int iterations = int(summary.iterations.size()) - 1;
+  const double chi2Stated = 2 * summary.final_cost / dof;
+  if (options.rescaleNoise && chi2Stated > 2 && summary.IsSolutionUsable()) {
+    // The residuals are well beyond the stated noise (a model structure the trials' boat does not
+    // have, or noise levels stated too small): scale the levels to the residuals and solve again
+    // from here, so that the priors keep their weight against the data.
+    P.noiseScale = std::sqrt(chi2Stated);
+    notify(
+        options.messages, MessageLevel::Info,
+        fmt::format("\nidentify: chi2/dof {:.3g} at the stated noise; noise levels scaled by {:.3g}, solving again\n",
+                    chi2Stated, P.noiseScale));
+    ceres::Solver::Summary again;
+    ceres::Solve(so, &problem, &again);
+    again.initial_cost = summary.initial_cost;
+    iterations += int(again.iterations.size()) - 1;
+    summary = again;
+  }
 
   IdentificationResult result;
   auto& sm = result.summary;
-  sm.iterations = int(summary.iterations.size()) - 1;
+  sm.iterations = iterations;
+  sm.noiseScale = P.noiseScale;
   sm.initialCost = summary.initial_cost;
   sm.finalCost = summary.final_cost;
   sm.converged = summary.termination_type == ceres::CONVERGENCE;
@@ -639,7 +665,9 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
   sm.segments = int(segments.size());
   sm.residuals = residuals;
   sm.parameters = P.nc + int(segments.size()) * P.block;
-  sm.chiSquarePerDof = 2 * summary.final_cost / std::max(1, residuals - sm.parameters);
+  // At the stated noise levels (the priors' share, small beside tens of thousands of residuals, is
+  // scaled along).
+  sm.chiSquarePerDof = 2 * summary.final_cost * P.noiseScale * P.noiseScale / dof;
   if (!summary.IsSolutionUsable())
     throw std::runtime_error("identify: Ceres found no usable solution: " + sm.ceresReport);
 
@@ -724,9 +752,14 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
         "{} and {}: correlation {:+.4f} in the trials' own information (bound {:.2f}): the trials identify only a "
         "combination of the two, not each.",
         pair.a, pair.b, pair.correlation, options.correlationBound);
-    if (!pair.maneuver.empty())
+    if (!pair.maneuver.empty() && std::abs(pair.correlationWith) <= options.correlationBound)
       s1 += fmt::format(
           " Adding a {} (simulated with the estimate, measured like the first trial) would bring it to {:+.3f}.",
+          pair.maneuver, pair.correlationWith);
+    else if (!pair.maneuver.empty())
+      s1 += fmt::format(
+          " None of the candidate maneuvers (simulated with the estimate) separates them: the best, a {}, leaves it at "
+          "{:+.4f}; fix one of them (leave it out of --free) or give it a tighter prior.",
           pair.maneuver, pair.correlationWith);
     result.statements.push_back(s1);
   }
@@ -741,11 +774,18 @@ IdentificationResult identify(const co::CoefficientSet& start, const std::vector
         fmt::format("The trials' information matrix is ill-conditioned (condition {:.3g} at unit "
                     "diagonal).",
                     result.informationCondition));
-  if (sm.chiSquarePerDof > 2 || sm.chiSquarePerDof < 0.5)
+  if (P.noiseScale > 1)
+    result.statements.push_back(fmt::format(
+        "The residuals are {:.2f} times the stated noise (chi2/dof {:.3g}): the model structure (terms, cross-flow, "
+        "mass properties) differs from the trials' boat, or the noise levels were stated too small. The levels were "
+        "scaled by {:.2f} and the problem solved again, so the standard errors take the scaled levels; with a "
+        "structure that differs, the estimates are effective values that compensate for it.",
+        std::sqrt(sm.chiSquarePerDof), sm.chiSquarePerDof, P.noiseScale));
+  else if (sm.chiSquarePerDof > 2 || sm.chiSquarePerDof < 0.5)
     result.statements.push_back(fmt::format(
         "The weighted residuals are {:.2f} times the stated noise (chi2/dof {:.3g}): the noise levels or the model "
         "structure are off, and the standard errors, which take the stated levels, are then too optimistic or too "
-        "pessimistic.",
+        "pessimistic (--rescale-noise scales the levels to the residuals).",
         std::sqrt(sm.chiSquarePerDof), sm.chiSquarePerDof));
 
   // The trials re-simulated with the starting and the identified set.

@@ -159,6 +159,7 @@ IdentifySummary identifyFromTrials(const IdentifyOptions& o) {
                                                                                  : "cauchy"},
                     {"loss_scale_sigma", io.lossScale},
                     {"correlation_bound", io.correlationBound},
+                    {"rescale_noise", io.rescaleNoise},
                     {"rtol", io.integrator.relativeTolerance}};
   doc["summary"] = {{"iterations", s.iterations},
                     {"initial_cost", s.initialCost},
@@ -169,6 +170,7 @@ IdentifySummary identifyFromTrials(const IdentifyOptions& o) {
                     {"residuals", s.residuals},
                     {"parameters", s.parameters},
                     {"chi2_per_dof", s.chiSquarePerDof},
+                    {"noise_scale", s.noiseScale},
                     {"seconds", s.seconds},
                     {"information_condition", finite(r.informationCondition)}};
   doc["coefficients"] = json::array();
@@ -199,8 +201,11 @@ IdentifySummary identifyFromTrials(const IdentifyOptions& o) {
       fmt::format("# Identification from free-running trials\n\nStart: `{}`. Trials: ", o.setFile.string());
   for (std::size_t k = 0; k < trials.size(); ++k) md += fmt::format("{}`{}`", k ? ", " : "", trials[k].file);
   md += fmt::format(
-      ".\n\nMultiple shooting, {} segments, {} residuals; Ceres: {} ({} iterations, {:.1f} s). chi2/dof = {:.3f}.\n\n",
-      s.segments, s.residuals, s.converged ? "converged" : "NOT converged", s.iterations, s.seconds, s.chiSquarePerDof);
+      ".\n\nMultiple shooting, {} segments, {} residuals; Ceres: {} ({} iterations, {:.1f} s). chi2/dof = {:.3f} at "
+      "the "
+      "stated noise; noise levels scaled by {:.3g}.\n\n",
+      s.segments, s.residuals, s.converged ? "converged" : "NOT converged", s.iterations, s.seconds, s.chiSquarePerDof,
+      s.noiseScale);
   md +=
       "| coefficient | start | identified | change | std. error | trials alone | prior sd | changed |\n"
       "|---|---:|---:|---:|---:|---:|---:|:-:|\n";

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <sstream>
 
 #include "manta/common/input_error.hpp"
 #include "manta/common/units.hpp"
@@ -64,17 +65,22 @@ struct Case {
   std::vector<Trial> trials;
 };
 
-Case npsCase(std::mt19937_64* rng) {
-  Case c{test::nps(), {}};
+// Trials of a known set: a 20/20 zig-zag to its `executes`-th execute and `turnTime` of a 15° turn.
+Case knownCase(const coefficients::CoefficientSet& truth, int executes, double turnTime, std::mt19937_64* rng,
+               const std::string& name) {
+  Case c{truth, {}};
   const eom::VehicleModel model(c.truth);
   const double U = c.truth.reference.speed;
-  // A 20/20 zig-zag to its fifth execute (about 35 s) and 40 s of a 15° turn.
-  const auto zz = zigzag(model, ZigzagPlane::Horizontal, 20 * kRadPerDeg, 20 * kRadPerDeg, 5, trialOptions(U, 60));
-  const auto tc = turningCircle(model, 15 * kRadPerDeg, trialOptions(U, 40));
-  c.trials.push_back(synthetic(c.truth, zz.simulation, navigationNoise(), rng, "nps_zigzag"));
-  c.trials.push_back(synthetic(c.truth, tc.simulation, navigationNoise(), rng, "nps_turn"));
+  const auto zz =
+      zigzag(model, ZigzagPlane::Horizontal, 20 * kRadPerDeg, 20 * kRadPerDeg, executes, trialOptions(U, 60));
+  const auto tc = turningCircle(model, 15 * kRadPerDeg, trialOptions(U, turnTime));
+  c.trials.push_back(synthetic(c.truth, zz.simulation, navigationNoise(), rng, name + "_zigzag"));
+  c.trials.push_back(synthetic(c.truth, tc.simulation, navigationNoise(), rng, name + "_turn"));
   return c;
 }
+
+// NPS AUV II: the zig-zag to its fifth execute (about 35 s) and 40 s of the turn.
+Case npsCase(std::mt19937_64* rng) { return knownCase(test::nps(), 5, 40, rng, "nps"); }
 
 const std::vector<std::string> kHorizontal = {"Yv", "Yr", "Nv", "Nr", "Ydr", "Ndr"};
 
@@ -89,11 +95,7 @@ TEST(Identification, NoiseFreeTrialsGiveBackTheTrueCoefficients) {
       c = npsCase(nullptr);
       keys.push_back("Kp");
     } else {
-      c.truth = test::suboff();
-      const eom::VehicleModel model(c.truth);
-      const double U = c.truth.reference.speed;
-      const auto zz = zigzag(model, ZigzagPlane::Horizontal, 20 * kRadPerDeg, 20 * kRadPerDeg, 3, trialOptions(U, 60));
-      c.trials.push_back(synthetic(c.truth, zz.simulation, navigationNoise(), nullptr, "suboff_zigzag"));
+      c = knownCase(test::suboff(), 3, 30, nullptr, "suboff");
       keys.push_back("Yvdot");
     }
     IdentificationOptions o;
@@ -101,12 +103,14 @@ TEST(Identification, NoiseFreeTrialsGiveBackTheTrueCoefficients) {
     o.priors = false;
     o.loss = IdentificationOptions::Loss::None;
     o.suggestManeuvers = false;
-    o.integrator.relativeTolerance = 1e-11;
-    o.integrator.absoluteTolerance = 1e-12;
+    o.integrator.relativeTolerance = 1e-10;
+    o.integrator.absoluteTolerance = 1e-11;
     const auto r = identify(perturbed(c.truth, keys), c.trials, o);
     EXPECT_TRUE(r.summary.converged) << r.summary.ceresReport;
+    double worst = 0;
     for (const auto& e : r.coefficients) {
       const double truth = c.truth.get(e.key);
+      worst = std::max(worst, std::abs(e.estimate - truth) / std::abs(truth));
       EXPECT_NEAR(e.estimate, truth, 1e-6 * std::abs(truth)) << (isNps ? "NPS " : "SUBOFF ") << e.key;
       EXPECT_NEAR(e.initial, truth, 0.31 * std::abs(truth));
       EXPECT_GT(std::abs(e.initial - truth), 0.29 * std::abs(truth));  // it did start 30 % off
@@ -117,6 +121,9 @@ TEST(Identification, NoiseFreeTrialsGiveBackTheTrueCoefficients) {
         EXPECT_LT(t.rmsAfter[std::size_t(ch)], 1e-3) << t.file << " " << trialChannels()[std::size_t(ch)].column;
       }
     EXPECT_GT(r.trials.front().rmsBefore[5], 10.0);  // heading: tens of noise levels off at the start
+    std::ostringstream text;
+    text << std::scientific << worst;
+    RecordProperty(isNps ? "nps_worst_relative_error" : "suboff_worst_relative_error", text.str());
   }
 }
 
@@ -234,4 +241,68 @@ TEST(TrialFile, RoundTripsAndRefusesMalformedRecordsWithLineAndColumn) {
   EXPECT_NEAR(t.sigma[11], 0.2 * kRadPerDeg, 1e-15);
   ASSERT_EQ(t.ignoredColumns.size(), 1u);
   EXPECT_EQ(t.ignoredColumns[0], "lat_deg");
+}
+
+TEST(Identification, InitialStateSensitivitiesMatchCentralDifferences) {
+  // Multiple shooting's ∂x(t)/∂x(t0) from CVODES, at the samples of a replayed record, against
+  // central differences of whole runs: every state at the end of 20 s of a zig-zag.
+  const Case c = npsCase(nullptr);
+  const Trial& trial = c.trials[0];
+  const eom::VehicleModel model(c.truth);
+  const std::vector<double> times(trial.t.begin(), trial.t.begin() + 201);
+  eom::IntegratorOptions io;
+  io.relativeTolerance = 1e-11;
+  io.absoluteTolerance = 1e-12;
+  const eom::StateVector x0 = trialState(trial, 0, eom::straightAhead(trial.commandSpeed[0]));
+  eom::SensitivityOptions so;
+  so.coefficients = {"Nr"};
+  so.initialStates = {eom::idx::v, eom::idx::r, eom::idx::psi, eom::idx::phi};
+  so.errorControl = true;  // as the identification integrates (without, 1-2 % errors after 20 s)
+  TrialControls controls(trial);
+  const auto run = eom::simulate(model, controls, x0, times, io, &so);
+  ASSERT_TRUE(run.status.ok());
+  ASSERT_EQ(run.samples.size(), times.size());
+  const auto& S = run.sensitivities->samples.back();
+  ASSERT_EQ(S.cols(), 5);
+  for (int k = 0; k < 4; ++k) {
+    const int st = so.initialStates[std::size_t(k)];
+    const double h = 1e-5 * std::max(1.0, std::abs(x0[st]));
+    eom::StateVector xp = x0, xm = x0;
+    xp[st] += h, xm[st] -= h;
+    const auto rp = eom::simulate(model, controls, xp, times, io), rm = eom::simulate(model, controls, xm, times, io);
+    const eom::StateVector d = (rp.samples.back().x - rm.samples.back().x) / (2 * h);
+    for (int i = 0; i < eom::idx::dr; ++i)
+      EXPECT_NEAR(S(i, 1 + k), d[i], 2e-4 * (1 + d.cwiseAbs().maxCoeff())) << "state " << i << " wrt " << st;
+  }
+  // At the first sample the sensitivity to the initial state is the identity.
+  EXPECT_EQ(run.sensitivities->samples.front()(eom::idx::psi, 3), 1.0);
+  EXPECT_EQ(run.sensitivities->samples.front()(eom::idx::r, 3), 0.0);
+}
+
+TEST(Identification, NoiseStatedThreeTimesTooSmallIsFoundAndScaled) {
+  // The trials' noise is three times what their files state: χ²/dof ≈ 9 at the stated levels;
+  // with rescaleNoise the levels are scaled by ≈ 3 and the standard errors grow by as much.
+  std::mt19937_64 rng(7);
+  Case c = npsCase(&rng);
+  for (auto& t : c.trials)
+    for (auto& s : t.sigma) s /= 3;
+  IdentificationOptions o;
+  o.free = kHorizontal;
+  o.suggestManeuvers = false;
+  o.loss = IdentificationOptions::Loss::None;
+  const auto plain = identify(perturbed(c.truth, kHorizontal), c.trials, o);
+  o.rescaleNoise = true;
+  const auto scaled = identify(perturbed(c.truth, kHorizontal), c.trials, o);
+  EXPECT_NEAR(plain.summary.chiSquarePerDof, 9.0, 0.6);
+  EXPECT_EQ(plain.summary.noiseScale, 1.0);
+  EXPECT_NEAR(scaled.summary.noiseScale, 3.0, 0.1);
+  EXPECT_NEAR(scaled.summary.chiSquarePerDof, 9.0, 0.6);
+  for (std::size_t j = 0; j < kHorizontal.size(); ++j) {
+    EXPECT_NEAR(scaled.coefficients[j].standardError / plain.coefficients[j].standardError, 3.0, 0.3) << kHorizontal[j];
+    EXPECT_LT(std::abs(scaled.coefficients[j].estimate - c.truth.get(kHorizontal[j])),
+              3 * scaled.coefficients[j].standardError)
+        << kHorizontal[j];
+  }
+  EXPECT_NE(scaled.statements.back().find("The levels were scaled by 2.9"), std::string::npos)
+      << scaled.statements.back();
 }

@@ -44,6 +44,12 @@ struct IdentificationOptions {
   /// common direction is known fifty times better (in variance) than either coefficient. Below it
   /// precise data still fix both (a zig-zag's Yv and Yr: ρ ≈ 0.97, each to a few per cent).
   double correlationBound = 0.99;
+  /// When the residuals come out beyond twice the stated noise in χ²/dof, scale every noise level
+  /// by √(χ²/dof) and solve again, so that the data weigh what their scatter says against the priors.
+  /// Off by default: where the scatter is a model structure the trials' boat does not have, the
+  /// robust loss then reweights the samples, and the SUBOFF example of docs/identification.md moved
+  /// further along its Yv–Yr ridge, not back towards the priors.
+  bool rescaleNoise = false;
   int maxIterations = 50;
   int threads = 2;
   /// Suggest which extra maneuver separates what the trials cannot (simulated with the estimate).
@@ -87,7 +93,8 @@ struct IdentificationSummary {
   bool converged = false;
   std::string ceresReport;
   int segments = 0, residuals = 0, parameters = 0;
-  double chiSquarePerDof = 0;  ///< 2·cost / (residuals − parameters): ≈ 1 when the noise levels are right
+  double chiSquarePerDof = 0;  ///< at the stated noise: 2·cost / (residuals − parameters), ≈ 1 when they are right
+  double noiseScale = 1;       ///< the factor the noise levels were scaled by (IdentificationOptions::rescaleNoise)
   double seconds = 0;
 };
 
