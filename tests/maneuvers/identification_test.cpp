@@ -128,13 +128,14 @@ TEST(Identification, NoiseFreeTrialsGiveBackTheTrueCoefficients) {
 }
 
 TEST(Identification, StandardErrorsCoverTheTruthAboutNinetyFivePercentOfTheTime) {
-  // Repeated noisy trials of NPS AUV II: |estimate − truth| < 2 σ in about 95 % of the
-  // estimates, and the weighted residuals at the stated noise (chi2/dof ≈ 1).
+  // Repeated noisy trials of NPS AUV II (8) and SUBOFF (6), six coefficients each, start 30 % off:
+  // |estimate − truth| < 2 σ in about 95 % of the estimates, and the weighted residuals at the
+  // stated noise (chi2/dof ≈ 1).
   std::mt19937_64 rng(20261218);
   int inside = 0, total = 0;
-  const int repeats = 10;
-  for (int rep = 0; rep < repeats; ++rep) {
-    const Case c = npsCase(&rng);
+  for (int rep = 0; rep < 14; ++rep) {
+    const bool nps = rep < 8;
+    const Case c = nps ? npsCase(&rng) : knownCase(test::suboff(), 5, 40, &rng, "suboff");
     IdentificationOptions o;
     o.free = kHorizontal;
     o.suggestManeuvers = false;
@@ -143,12 +144,12 @@ TEST(Identification, StandardErrorsCoverTheTruthAboutNinetyFivePercentOfTheTime)
     for (const auto& e : r.coefficients) {
       ++total;
       inside += std::abs(e.estimate - c.truth.get(e.key)) < 2 * e.standardError;
-      EXPECT_LT(e.standardError, 0.05 * std::abs(c.truth.get(e.key))) << e.key;  // the trials do inform them
+      EXPECT_LT(e.standardError, (nps ? 0.05 : 0.2) * std::abs(c.truth.get(e.key))) << e.key;  // informed
     }
   }
   const double fraction = double(inside) / total;
-  // 60 estimates: at a true 95 %, fewer than 85 % inside (more than 9 outside) has a probability
-  // of 0.2 %.
+  // 84 estimates: at a true 95 %, fewer than 85 % inside (more than 12 outside) has a probability
+  // of 0.1 %.
   EXPECT_GE(fraction, 0.85);
   EXPECT_LE(fraction, 1.0);
   RecordProperty("coverage", std::to_string(fraction));
