@@ -9,7 +9,7 @@ target_link_libraries(manta_fuzz_targets PUBLIC manta_pipeline)
 # -fsanitize=fuzzer-no-link,address,undefined (top-level CMakeLists.txt), the targets linked with
 # libFuzzer's main.
 if(MANTA_FUZZ)
-  set(MANTA_FUZZERS coefficient_set vehicle_file captive_matrix case captive_csv foam_forces)
+  set(MANTA_FUZZERS coefficient_set vehicle_file captive_matrix case captive_csv foam_forces trial_csv)
   add_custom_target(fuzzers)
   foreach(name ${MANTA_FUZZERS})
     add_executable(${name}_fuzzer fuzzer.cpp)

@@ -14,6 +14,7 @@
 #include "manta/coefficients/coefficient_set.hpp"
 #include "manta/common/files.hpp"
 #include "manta/common/input_error.hpp"
+#include "manta/maneuvers/trial.hpp"
 #include "manta/pipeline/maneuver_case.hpp"
 
 namespace manta::fuzz {
@@ -79,6 +80,15 @@ void captiveCsv(std::string_view input) {
   holdsTheContract([&] { (void)coefficients::parseCaptiveCsv(std::string(input), "captive.csv"); });
 }
 
+void trialCsv(std::string_view input) {
+  holdsTheContract([&] {
+    const auto trial = maneuvers::parseTrial(std::string(input), "trial.csv");
+    (void)maneuvers::trialPieces(trial, 2.0);
+    const auto back = maneuvers::parseTrial(maneuvers::trialCsv(trial), "written.csv");
+    if (back.size() != trial.size()) throw std::logic_error("trial CSV: a written trial reads back with another size");
+  });
+}
+
 void foamForces(std::string_view input) {
   if (input.empty()) return;
   const fs::path caseDir = scratch() / "case";
@@ -106,6 +116,7 @@ Target target(std::string_view name) {
   if (name == "case") return maneuverCase;
   if (name == "captive_csv") return captiveCsv;
   if (name == "foam_forces") return foamForces;
+  if (name == "trial_csv") return trialCsv;
   return nullptr;
 }
 

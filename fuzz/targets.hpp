@@ -19,13 +19,15 @@ void captiveMatrix(std::string_view input);   ///< TOML captive-test matrix
 /// environment variable MANTA_FUZZ_SET (copied into the scratch folder on the first call).
 void maneuverCase(std::string_view input);
 void captiveCsv(std::string_view input);  ///< captive CSV (manta fit's input)
+/// Trial CSV (manta identify's input), parsed, written back and read again, cut at its gaps.
+void trialCsv(std::string_view input);
 /// OpenFOAM force history: the first byte picks the layout (even: the Foundation's forces.dat;
 /// odd: v1912's force.dat and moment.dat, the rest split at the first form feed), then the
 /// convergence judgement on what was read.
 void foamForces(std::string_view input);
 
 /// The target of a name (coefficient_set, vehicle_file, captive_matrix, case, captive_csv,
-/// foam_forces), or nullptr.
+/// foam_forces, trial_csv), or nullptr.
 using Target = void (*)(std::string_view);
 Target target(std::string_view name);
 

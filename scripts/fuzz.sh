@@ -7,14 +7,14 @@
 # and belongs in fuzz/corpus/<target>/ once fixed.
 #
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 10)] [TARGET...]
-#   CI:         bash scripts/fuzz.sh 10          (six targets, about a minute)
+#   CI:         bash scripts/fuzz.sh 10          (seven targets, about a minute)
 #   developers: bash scripts/fuzz.sh 1800 case   (half an hour on the case reader)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-10}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(coefficient_set vehicle_file captive_matrix case captive_csv foam_forces)
+[ ${#targets[@]} -gt 0 ] || targets=(coefficient_set vehicle_file captive_matrix case captive_csv foam_forces trial_csv)
 build="$here/build-fuzz"
 MANTA_FUZZ_PACKAGES=1 MANTA_BUILD_TARGET=fuzzers "$here/scripts/setup.sh" "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_COMPILER=clang++ -DMANTA_FUZZ=ON -DMANTA_BUILD_TESTS=OFF -DMANTA_BUILD_BENCH=OFF -DMANTA_NATIVE=OFF
@@ -27,6 +27,7 @@ seeds() {  # the seed files of a target
     case) ls "$here"/tests/app/*.toml "$here"/tests/app/bad_input/*.toml ;;
     captive_csv) ls "$here"/data/results/*/captive.csv ;;
     foam_forces) ;;
+    trial_csv) ls "$here"/tests/app/identify/*.csv ;;
   esac 2>/dev/null || true
 }
 

@@ -33,4 +33,4 @@ TEST_P(FuzzCorpus, EveryCommittedInputHoldsTheReadersContract) {
 
 INSTANTIATE_TEST_SUITE_P(Readers, FuzzCorpus,
                          testing::Values("coefficient_set", "vehicle_file", "captive_matrix", "case", "captive_csv",
-                                         "foam_forces"));
+                                         "foam_forces", "trial_csv"));
