@@ -33,7 +33,7 @@ std::map<std::string, double> parseSigma(const std::vector<std::string>& items) 
 void addIdentifyCommand(CLI::App& app, Commands& commands) {
   struct Args {
     std::string set, out, loss = "huber";
-    std::vector<std::string> trajectories, free, sigma;
+    std::vector<std::string> trajectories, free, sigma, channels;
     double segment = 10, priorSpread = 0.5, lossScale = 3, bound = 0.99, gap = 2;
     int iterations = 50, threads = 2;
     bool noPriors = false, noPlots = false, noSuggest = false, rescale = false;
@@ -53,6 +53,9 @@ void addIdentifyCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--out", a->out, "output folder: set.json, changes.csv, identification.json, report.md, PNGs")
       ->required();
   sub->add_option("--sigma", a->sigma, "noise levels column=value (column unit), over the files' own")->delimiter(',');
+  sub->add_option("--channels", a->channels,
+                  "motion channels to use, comma-separated column names (default: every one the files have)")
+      ->delimiter(',');
   sub->add_option("--segment", a->segment, "multiple-shooting segment length [s]")
       ->check(Positive)
       ->capture_default_str();
@@ -90,6 +93,7 @@ void addIdentifyCommand(CLI::App& app, Commands& commands) {
          o.setFile = a->set;
          for (const auto& t : a->trajectories) o.trajectories.emplace_back(t);
          o.read.sigma = parseSigma(a->sigma);
+         o.read.channels = a->channels;
          o.outDir = a->out;
          o.plots = !a->noPlots;
          o.messages = consoleMessages();

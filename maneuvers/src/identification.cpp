@@ -287,7 +287,8 @@ class PriorCost : public ceres::CostFunction {
 };
 
 // The prior standard deviation of a starting value: the set's own uncertainty (fit standard error
-// and discretisation uncertainty combined), at least a fraction of the value (options.priorSpread).
+// and discretisation uncertainty combined), at least a fraction of the value (options.priorSpread);
+// options.priorFloor for a term the set does not give (or gives as zero).
 double priorSd(const co::CoefficientSet& set, const std::string& key, const IdentificationOptions& o) {
   const auto it = set.coefficients.find(key);
   const double value = it == set.coefficients.end() ? 0.0 : it->second.value;
@@ -296,7 +297,7 @@ double priorSd(const co::CoefficientSet& set, const std::string& key, const Iden
     if (it->second.stderr_) var += *it->second.stderr_ * *it->second.stderr_;
     if (it->second.uNum) var += *it->second.uNum * *it->second.uNum;
   }
-  const double spread = std::max(o.priorSpread * std::abs(value), o.priorFloor);
+  const double spread = value != 0 ? o.priorSpread * std::abs(value) : o.priorFloor;
   return std::max(std::sqrt(var), spread);
 }
 

@@ -107,6 +107,12 @@ Trial parseTrial(const std::string& text, const std::string& file, const TrialRe
   std::array<int, 4> controlOf{};  // column of dr, ds, db, uc (-1 absent)
   controlOf.fill(-1);
   static const char* kControls[4] = {"dr_deg", "ds_deg", "db_deg", "uc_m_s"};
+  for (const auto& name : options.channels)
+    if (channelIndex(name) < 0) throw InputError(file, "channels " + name, "not a motion channel of the trial format");
+  auto used = [&](const std::string& column) {
+    return options.channels.empty() ||
+           std::find(options.channels.begin(), options.channels.end(), column) != options.channels.end();
+  };
   std::istringstream in(text);
   std::string raw;
   int line = 0;
@@ -129,7 +135,7 @@ Trial parseTrial(const std::string& text, const std::string& file, const TrialRe
           throw InputError(file, fmt::format("line {}, column {}", line, h), "appears twice in the header");
         if (h == "t_s")
           timeColumn = int(k);
-        else if (const int c = channelIndex(h); c >= 0)
+        else if (const int c = channelIndex(h); c >= 0 && used(h))
           channelOf[k] = c, trial.measured[std::size_t(c)] = true;
         else if (auto it = std::find(std::begin(kControls), std::end(kControls), h); it != std::end(kControls))
           controlOf[std::size_t(it - std::begin(kControls))] = int(k);
@@ -170,6 +176,8 @@ Trial parseTrial(const std::string& text, const std::string& file, const TrialRe
     }
   }
   if (header.empty()) throw InputError(file, "", "no header line (t_s, then the measured channels)");
+  for (const auto& name : options.channels)
+    if (!trial.measured[std::size_t(channelIndex(name))]) throw InputError(file, name, "no such column in the trial");
   if (trial.t.size() < 3)
     throw InputError(file, "", fmt::format("{} samples: a trial needs at least 3", trial.t.size()));
   for (int c = 0; c < kChannelCount; ++c) {

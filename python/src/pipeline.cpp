@@ -1,5 +1,6 @@
 // The pipeline as calls: the whole run on a vehicle file and the report.
 #include "bindings.hpp"
+#include "manta/pipeline/identify.hpp"
 #include "manta/pipeline/report.hpp"
 #include "manta/pipeline/run.hpp"
 
@@ -72,6 +73,87 @@ void bindPipeline(py::module_& m) {
       py::arg("rudders_deg") = std::vector<double>{10, 20, 30}, py::arg("speed") = 0.0, py::arg("panels") = 4000,
       py::arg("options") = cfd::PanelCaptiveOptions{}, py::arg("render") = true, py::arg("progress") = py::none(),
       "The HTML report (manta report) of a vehicle file (the pipeline runs first) or a coefficient set.");
+  m.def(
+      "identify",
+      [](const std::filesystem::path& set, const std::vector<std::filesystem::path>& trajectories,
+         const std::vector<std::string>& free, const std::filesystem::path& out,
+         const std::map<std::string, double>& sigma, const std::vector<std::string>& channels, double segment,
+         bool priors, double priorSpread, const std::string& loss, bool suggest, bool plots,
+         const py::object& progress) {
+        pipeline::IdentifyOptions o;
+        o.setFile = set;
+        o.trajectories = trajectories;
+        o.read.sigma = sigma;
+        o.read.channels = channels;
+        o.outDir = out;
+        o.plots = plots;
+        o.messages = messageHandler(progress);
+        auto& io = o.identification;
+        io.free = free;
+        io.segmentDuration = segment;
+        io.priors = priors;
+        io.priorSpread = priorSpread;
+        if (loss == "none")
+          io.loss = maneuvers::IdentificationOptions::Loss::None;
+        else if (loss == "cauchy")
+          io.loss = maneuvers::IdentificationOptions::Loss::Cauchy;
+        else if (loss == "huber")
+          io.loss = maneuvers::IdentificationOptions::Loss::Huber;
+        else
+          throw std::invalid_argument("identify: loss must be huber, cauchy or none, got \"" + loss + "\"");
+        io.suggestManeuvers = suggest;
+        pipeline::IdentifySummary s;
+        {
+          py::gil_scoped_release release;
+          s = pipeline::identifyFromTrials(o);
+        }
+        const auto& r = s.result;
+        py::list coefficients;
+        for (const auto& c : r.coefficients) {
+          py::dict d;
+          d["key"] = c.key;
+          d["initial"] = c.initial;
+          d["estimate"] = c.estimate;
+          d["standard_error"] = c.standardError;
+          d["data_standard_error"] = c.dataStandardError;
+          d["prior_sd"] = c.priorSd;
+          d["changed"] = c.changed;
+          coefficients.append(d);
+        }
+        py::list inseparable;
+        for (const auto& p : r.inseparable) {
+          py::dict d;
+          d["a"] = p.a;
+          d["b"] = p.b;
+          d["correlation"] = p.correlation;
+          d["separating_maneuver"] = p.maneuver;
+          d["correlation_with_it"] = p.correlationWith;
+          inseparable.append(d);
+        }
+        py::dict d;
+        d["set_file"] = s.setFile;
+        d["report"] = s.report;
+        d["set"] = r.set;
+        d["coefficients"] = coefficients;
+        d["covariance"] = r.covariance;
+        d["correlation"] = r.correlation;
+        d["data_correlation"] = r.dataCorrelation;
+        d["information_condition"] = r.informationCondition;
+        d["inseparable"] = inseparable;
+        d["statements"] = r.statements;
+        d["chi2_per_dof"] = r.summary.chiSquarePerDof;
+        d["converged"] = r.summary.converged;
+        d["iterations"] = r.summary.iterations;
+        return d;
+      },
+      py::arg("set"), py::arg("trajectories"), py::arg("free"), py::arg("out"),
+      py::arg("sigma") = std::map<std::string, double>{}, py::arg("channels") = std::vector<std::string>{},
+      py::arg("segment") = 10.0, py::arg("priors") = true, py::arg("prior_spread") = 0.5, py::arg("loss") = "huber",
+      py::arg("suggest") = true, py::arg("plots") = false, py::arg("progress") = py::none(),
+      "Coefficients from free-running trials (manta identify, docs/identification.md): the trial CSVs, the keys "
+      "to estimate, noise levels by column (over the files' own), the channels to use (default all); writes OUT and "
+      "returns the estimates, their "
+      "covariance and correlations, and the identifiability statements.");
 }
 
 }  // namespace manta::python

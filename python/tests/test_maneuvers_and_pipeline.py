@@ -108,3 +108,27 @@ def test_pipeline_on_a_vehicle_file(root, cli, tmp_path):
     rep = manta.report(s.set_file, tmp_path / "report", rudders_deg=[20], render=False)
     manifest = json.load(open(rep["manifest"]))
     assert rep["ok"] and manifest["turns"][0]["label"] == "δr = 20°"
+
+
+def test_identify_gives_back_a_perturbed_coefficient_from_a_turn(cli, root, tmp_path):
+    # A manta turn's time series is a trial file; from a start with Nr 30 % off (no priors), the
+    # identification gives NPS AUV II's Nr back (noise-free record: to well inside its standard error).
+    nps_file = os.path.join(root, "data", "vehicles", "nps_auv2.json")
+    subprocess.run([cli, "turn", nps_file, "--rudder", "15", "--duration", "40", "--sample", "0.1",
+                    "--out", str(tmp_path / "turn")], check=True, capture_output=True)
+    start = json.load(open(nps_file))
+    true_nr = start["coefficients"]["Nr"]["value"]
+    start["coefficients"]["Nr"]["value"] = 1.3 * true_nr
+    json.dump(start, open(tmp_path / "start.json", "w"))
+    sigma = {"psi_deg": 0.1, "r_deg_s": 0.05, "v_m_s": 0.01, "u_m_s": 0.01}
+    r = manta.identify(tmp_path / "start.json", [tmp_path / "turn" / "turning_circle.csv"], ["Nr"],
+                       tmp_path / "out", sigma=sigma, channels=list(sigma), priors=False, suggest=False)
+    (nr,) = r["coefficients"]
+    assert nr["key"] == "Nr" and nr["initial"] == pytest.approx(1.3 * true_nr)
+    # The CSV's 6 decimals and linear rudder between samples: close to, not exactly, the truth.
+    assert nr["estimate"] == pytest.approx(true_nr, rel=2e-3)
+    assert r["covariance"].shape == (1, 1) and r["correlation"][0, 0] == pytest.approx(1.0)
+    assert json.load(open(r["set_file"]))["coefficients"]["Nr"]["value"] == pytest.approx(nr["estimate"])
+    with pytest.raises(ValueError, match="loss must be"):
+        manta.identify(tmp_path / "start.json", [tmp_path / "turn" / "turning_circle.csv"], ["Nr"],
+                       tmp_path / "out2", sigma=sigma, channels=list(sigma), loss="l1")

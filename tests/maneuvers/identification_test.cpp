@@ -242,6 +242,15 @@ TEST(TrialFile, RoundTripsAndRefusesMalformedRecordsWithLineAndColumn) {
   EXPECT_NEAR(t.sigma[11], 0.2 * kRadPerDeg, 1e-15);
   ASSERT_EQ(t.ignoredColumns.size(), 1u);
   EXPECT_EQ(t.ignoredColumns[0], "lat_deg");
+  // --channels: only those; the rest ignored, a missing one refused.
+  TrialReadOptions only;
+  only.channels = {"psi_deg"};
+  const Trial one = parseTrial(head + "0,0,0,0,2\n0.1,0,0,0,2\n0.2,0,0,0,2\n", "t.csv", only);
+  EXPECT_TRUE(one.measured[5]);
+  EXPECT_FALSE(one.measured[11]);
+  only.channels = {"u_m_s"};
+  EXPECT_NE(message(head + "0,0,0,0,2\n0.1,0,0,0,2\n0.2,0,0,0,2\n", only).find("u_m_s: no such column"),
+            std::string::npos);
 }
 
 TEST(Identification, InitialStateSensitivitiesMatchCentralDifferences) {

@@ -29,12 +29,14 @@ struct IdentificationOptions {
   double gapFactor = 2;           ///< a time step this many times the median one is a gap (splits)
   bool priors = true;             ///< the starting values as priors
   /// The prior standard deviation of a starting value: the set's stated uncertainty (fit standard
-  /// error and U_num combined) but never less than this fraction of its magnitude, nor less than
-  /// `priorFloor` (prime units, for a value at zero). A fit's standard error says how well a model
-  /// matches its own captive runs, not how far the model is from the vehicle: a panel-method set's
-  /// are 1e-16 to 1e-4 while its values are off by tens of per cent.
+  /// error and U_num combined) but never less than this fraction of its magnitude. A fit's standard
+  /// error says how well a model matches its own captive runs, not how far the model is from the
+  /// vehicle: a panel-method set's are 1e-16 to 1e-4 while its values are off by tens of per cent.
   double priorSpread = 0.5;
-  double priorFloor = 1e-4;
+  /// The prior standard deviation [prime units] of a term the set does not give (or gives as zero):
+  /// the size of a typical manoeuvring derivative, so the prior holds it near zero only where the
+  /// trials say nothing.
+  double priorFloor = 1e-3;
   enum class Loss { None, Huber, Cauchy };
   Loss loss = Loss::Huber;
   /// Robust loss threshold, in noise standard deviations per channel of a sample.

@@ -56,6 +56,9 @@ struct Trial {
 struct TrialReadOptions {
   /// Noise levels by column name, in the column's unit; they take precedence over the file's.
   std::map<std::string, double> sigma;
+  /// The motion channels to use (column names); empty: every one the file has. The others are
+  /// ignored; a listed channel the file lacks is an error.
+  std::vector<std::string> channels;
 };
 
 /// Reads a trial CSV. Malformed records throw InputError naming the file, the line and the column.
