@@ -69,7 +69,7 @@ void addIdentifyCommand(CLI::App& app, Commands& commands) {
       ->check(Positive)
       ->capture_default_str();
   sub->add_option("--loss", a->loss, "robust loss on each sample")
-      ->check(CLI::IsMember({"huber", "cauchy", "none"}))
+      ->check(CLI::IsMember(enumNames(maneuvers::kIdentificationLossNames)))
       ->capture_default_str();
   sub->add_option("--loss-scale", a->lossScale, "robust loss threshold in noise standard deviations")
       ->check(Positive)
@@ -103,9 +103,7 @@ void addIdentifyCommand(CLI::App& app, Commands& commands) {
          io.gapFactor = a->gap;
          io.priors = !a->noPriors;
          io.priorSpread = a->priorSpread;
-         io.loss = a->loss == "none"     ? maneuvers::IdentificationOptions::Loss::None
-                   : a->loss == "cauchy" ? maneuvers::IdentificationOptions::Loss::Cauchy
-                                         : maneuvers::IdentificationOptions::Loss::Huber;
+         io.loss = *enumFromName(maneuvers::kIdentificationLossNames, a->loss);  // checked by IsMember
          io.lossScale = a->lossScale;
          io.correlationBound = a->bound;
          io.maxIterations = a->iterations;

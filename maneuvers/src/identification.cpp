@@ -33,7 +33,8 @@ void IdentificationOptions::validate() const {
   }
   if (!(segmentDuration > 0)) throw std::invalid_argument("identify.segment: must be positive");
   if (!(gapFactor > 1)) throw std::invalid_argument("identify.gap_factor: must exceed 1");
-  if (!(priorSpread > 0) || !(priorFloor > 0)) throw std::invalid_argument("identify.prior_spread: must be positive");
+  if (!(priorSpread > 0)) throw std::invalid_argument("identify.prior_spread: must be positive");
+  if (!(priorFloor > 0)) throw std::invalid_argument("identify.prior_floor: must be positive");
   if (!(lossScale > 0)) throw std::invalid_argument("identify.loss_scale: must be positive");
   if (!(correlationBound > 0 && correlationBound < 1))
     throw std::invalid_argument("identify.correlation_bound: must be in (0, 1)");
@@ -52,6 +53,13 @@ constexpr int kIntegrated = 10;
 
 double wrap(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 bool isAngle(int state) { return state == ix::phi || state == ix::theta || state == ix::psi; }
+
+// (simulated − measured) / sd of channel c at sample i, angles modulo 2π; NaN where not recorded.
+double channelResidual(const Trial& trial, int c, std::size_t i, const eom::StateVector& x, double sd) {
+  const auto& info = trialChannels()[std::size_t(c)];
+  const double d = x[info.state] - trial.value[std::size_t(c)][i];
+  return (info.angle ? wrap(d) : d) / sd;
+}
 
 struct Segment {
   const Trial* trial = nullptr;
@@ -210,10 +218,9 @@ class SampleCost : public ceres::CostFunction {
     for (std::size_t q = 0; q < channels_.size(); ++q) {
       const int c = channels_[q];
       const auto& info = trialChannels()[std::size_t(c)];
-      const double meas = tr.value[std::size_t(c)][i], sd = tr.sigma[std::size_t(c)] * P_.noiseScale;
-      const bool have = std::isfinite(meas);
-      const double d = have ? x[info.state] - meas : 0.0;
-      r[q] = (info.angle ? wrap(d) : d) / sd;
+      const double sd = tr.sigma[std::size_t(c)] * P_.noiseScale, e = channelResidual(tr, c, i, x, sd);
+      const bool have = std::isfinite(e);
+      r[q] = have ? e : 0.0;
       if (!jac) continue;
       for (int b = 0; b < 2; ++b) {
         if (!jac[b]) continue;
@@ -461,10 +468,7 @@ std::vector<Candidate> candidateManeuvers(const co::CoefficientSet& set, const T
   const eom::VehicleModel model(set);
   ManeuverOptions mo;
   mo.speed = like.commandSpeed.front();
-  std::vector<double> steps;
-  for (std::size_t i = 1; i < like.size(); ++i) steps.push_back(like.t[i] - like.t[i - 1]);
-  std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
-  mo.sampleInterval = steps[steps.size() / 2];
+  mo.sampleInterval = medianStep(like);
   mo.duration = 100;
   mo.approachTime = 5;
   auto add = [&](const std::string& name, const eom::SimulationResult& sim) {
@@ -506,12 +510,9 @@ std::array<double, kChannelCount> rmsOf(const Trial& trial, const std::vector<eo
     for (std::size_t k = 0; k < runs[p].samples.size(); ++k) {
       const std::size_t i = starts[p] + k;
       for (int c = 0; c < kChannelCount; ++c) {
-        if (!trial.measured[std::size_t(c)] || !std::isfinite(trial.value[std::size_t(c)][i])) continue;
-        const auto& info = trialChannels()[std::size_t(c)];
-        double d = runs[p].samples[k].x[info.state] - trial.value[std::size_t(c)][i];
-        if (info.angle) d = wrap(d);
-        d /= trial.sigma[std::size_t(c)];
-        sum[std::size_t(c)] += d * d, count[std::size_t(c)] += 1;
+        if (!trial.measured[std::size_t(c)]) continue;
+        const double d = channelResidual(trial, c, i, runs[p].samples[k].x, trial.sigma[std::size_t(c)]);
+        if (std::isfinite(d)) sum[std::size_t(c)] += d * d, count[std::size_t(c)] += 1;
       }
     }
   std::array<double, kChannelCount> rms{};

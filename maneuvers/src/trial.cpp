@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "manta/common/files.hpp"
 #include "manta/common/input_error.hpp"
 #include "manta/common/units.hpp"
 
@@ -90,11 +90,7 @@ void readSigmaLine(const std::string& body, const std::string& file, int line, s
 }  // namespace
 
 Trial readTrial(const std::filesystem::path& file, const TrialReadOptions& options) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "", "cannot open the trial file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseTrial(text.str(), file.string(), options);
+  return parseTrial(readTextFile(file), file.string(), options);
 }
 
 Trial parseTrial(const std::string& text, const std::string& file, const TrialReadOptions& options) {
@@ -259,15 +255,19 @@ Trial trialFromSimulation(const eom::SimulationResult& sim, const std::array<dou
   return trial;
 }
 
-std::vector<std::size_t> trialPieces(const Trial& trial, double gapFactor) {
+double medianStep(const Trial& trial) {
   std::vector<double> steps;
   for (std::size_t i = 1; i < trial.size(); ++i) steps.push_back(trial.t[i] - trial.t[i - 1]);
-  std::vector<double> sorted = steps;
-  std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
-  const double median = sorted[sorted.size() / 2];
+  if (steps.empty()) return 0;
+  std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
+  return steps[steps.size() / 2];
+}
+
+std::vector<std::size_t> trialPieces(const Trial& trial, double gapFactor) {
+  const double median = medianStep(trial);
   std::vector<std::size_t> starts = {0};
   for (std::size_t i = 1; i < trial.size(); ++i)
-    if (steps[i - 1] > gapFactor * median) starts.push_back(i);
+    if (trial.t[i] - trial.t[i - 1] > gapFactor * median) starts.push_back(i);
   return starts;
 }
 

@@ -3,9 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "manta/coefficients/coefficient_set.hpp"
 #include "manta/coefficients/database.hpp"
@@ -44,14 +42,6 @@ std::string matrixCsv(const std::vector<std::string>& keys, const Eigen::MatrixX
     out += "\n";
   }
   return out;
-}
-
-std::string readText(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "", "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 json finite(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -94,7 +84,7 @@ IdentifySummary identifyFromTrials(const IdentifyOptions& o) {
   std::vector<mv::Trial> trials;
   std::vector<std::string> texts;
   for (const auto& f : o.trajectories) {
-    texts.push_back(readText(f));
+    texts.push_back(readTextFile(f));
     trials.push_back(mv::parseTrial(texts.back(), f.string(), o.read));
     if (!trials.back().ignoredColumns.empty()) {
       std::string list;
@@ -129,7 +119,7 @@ IdentifySummary identifyFromTrials(const IdentifyOptions& o) {
   writeFileAtomic(o.outDir / "data_correlation.csv", matrixCsv(keys, r.dataCorrelation));
 
   json doc;
-  doc["set"] = {{"file", o.setFile.string()}, {"fnv1a64", coefficients::fingerprint(readText(o.setFile))}};
+  doc["set"] = {{"file", o.setFile.string()}, {"fnv1a64", coefficients::fingerprint(readTextFile(o.setFile))}};
   doc["trials"] = json::array();
   const auto& channels = mv::trialChannels();
   for (std::size_t k = 0; k < trials.size(); ++k) {
@@ -154,9 +144,7 @@ IdentifySummary identifyFromTrials(const IdentifyOptions& o) {
                     {"segment_s", io.segmentDuration},
                     {"priors", io.priors},
                     {"prior_spread", io.priorSpread},
-                    {"loss", io.loss == mv::IdentificationOptions::Loss::None    ? "none"
-                             : io.loss == mv::IdentificationOptions::Loss::Huber ? "huber"
-                                                                                 : "cauchy"},
+                    {"loss", std::string(enumName(mv::kIdentificationLossNames, io.loss))},
                     {"loss_scale_sigma", io.lossScale},
                     {"correlation_bound", io.correlationBound},
                     {"rescale_noise", io.rescaleNoise},

@@ -93,14 +93,10 @@ void bindPipeline(py::module_& m) {
         io.segmentDuration = segment;
         io.priors = priors;
         io.priorSpread = priorSpread;
-        if (loss == "none")
-          io.loss = maneuvers::IdentificationOptions::Loss::None;
-        else if (loss == "cauchy")
-          io.loss = maneuvers::IdentificationOptions::Loss::Cauchy;
-        else if (loss == "huber")
-          io.loss = maneuvers::IdentificationOptions::Loss::Huber;
-        else
+        const auto lossKind = enumFromName(maneuvers::kIdentificationLossNames, loss);
+        if (!lossKind)
           throw std::invalid_argument("identify: loss must be huber, cauchy or none, got \"" + loss + "\"");
+        io.loss = *lossKind;
         io.suggestManeuvers = suggest;
         pipeline::IdentifySummary s;
         {

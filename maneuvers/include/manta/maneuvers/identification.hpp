@@ -17,11 +17,17 @@
 #include <vector>
 
 #include "manta/coefficients/coefficient_set.hpp"
+#include "manta/common/enum_names.hpp"
 #include "manta/common/messages.hpp"
 #include "manta/eom/simulator.hpp"
 #include "manta/maneuvers/trial.hpp"
 
 namespace manta::maneuvers {
+
+enum class IdentificationLoss { None, Huber, Cauchy };
+/// The names on the command line, in Python and in identification.json (--loss huber|cauchy|none).
+inline constexpr EnumName<IdentificationLoss> kIdentificationLossNames[] = {
+    {IdentificationLoss::None, "none"}, {IdentificationLoss::Huber, "huber"}, {IdentificationLoss::Cauchy, "cauchy"}};
 
 struct IdentificationOptions {
   std::vector<std::string> free;  ///< coefficient keys to estimate (terms.hpp)
@@ -37,7 +43,7 @@ struct IdentificationOptions {
   /// the size of a typical manoeuvring derivative, so the prior holds it near zero only where the
   /// trials say nothing.
   double priorFloor = 1e-3;
-  enum class Loss { None, Huber, Cauchy };
+  using Loss = IdentificationLoss;
   Loss loss = Loss::Huber;
   /// Robust loss threshold, in noise standard deviations per channel of a sample.
   double lossScale = 3;

@@ -73,6 +73,9 @@ std::string trialCsv(const Trial& trial);
 Trial trialFromSimulation(const eom::SimulationResult& sim, const std::array<double, kChannelCount>& sigma,
                           std::mt19937_64* rng, const std::string& name);
 
+/// The median time step of a record [s] (0 for a single sample).
+double medianStep(const Trial& trial);
+
 /// Sample indices where a record breaks: a time step more than `gapFactor` times the median step
 /// starts a new piece (the first piece starts at 0). Gaps split the multiple-shooting segments.
 std::vector<std::size_t> trialPieces(const Trial& trial, double gapFactor);
