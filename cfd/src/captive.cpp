@@ -75,6 +75,25 @@ class PanelCaptiveSolver final : public CaptiveSolver {
                    entry.solver->motionLoads(axial, Vaxial, roll, ref_.rho, origin, bc, &w);
       }
     }
+    // Linearised deflection: X from the Trefftz plane (PanelCaptiveOptions::deflectionDrag). The
+    // induced drag of a surface in the hull's boundary layer falls with the square of its lift
+    // there (strip theory scales the pressure, not the wake), so the increment is scaled by the
+    // square of the ratio of the deflection's lateral force with and without that scale.
+    if (linearised && deflected && options_.deflectionDrag) {
+      const auto plain = entry.solver->steadyMotion(V, Omega, origin, nullptr, kappa);
+      const auto turned = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, scale);
+      const auto untouched = entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin, nullptr, scale);
+      double lift = 1;
+      if (scale) {
+        const auto full = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc) -
+                          entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin);
+        const double unscaled = full.segment<2>(1).norm();
+        if (unscaled > 0) lift = (turned - untouched).segment<2>(1).norm() / unscaled;
+      }
+      const double induced = entry.solver->trefftz(flow, c.speed, ref_.rho).inducedDrag -
+                             entry.solver->trefftz(plain, c.speed, ref_.rho).inducedDrag;
+      r.loads[0] += untouched[0] - turned[0] - lift * lift * induced;
+    }
     // Viscous corrections: skin friction and form drag. Friction is tangential to a slender
     // body, so it acts along the body axis, on the axial flow (R(U) u/U); the lateral viscous
     // loads are the cross-flow model's (resolving the drag along the motion instead would add

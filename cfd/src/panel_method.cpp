@@ -958,7 +958,7 @@ PanelSolver::Trefftz PanelSolver::trefftz(const FlowSolution& flow, double U, do
     Eigen::Vector2d a, b, n;
     double gamma;
   };
-  std::vector<Seg> segs;
+  std::vector<Seg> segs, closures;
   for (std::size_t j = 0; j < I.wakes.size(); ++j) {
     const auto& w = I.wakes[j];
     if (w.absorbed) continue;  // its circulation leaves in the absorbing surface's wake
@@ -970,6 +970,30 @@ PanelSolver::Trefftz PanelSolver::trefftz(const FlowSolution& flow, double U, do
     Seg sg{{a.y(), a.z()}, {b.y(), b.z()}, {w.normal.y(), w.normal.z()}, gamma};
     sg.n.normalize();
     segs.push_back(sg);
+    // A sheet's root on the hull (its trailing edge's end within a tenth of the local radius of the
+    // hull's surface; a tip is a span away): the hull carries the root circulation aft and, closing, sheds it
+    // across its axis, so in the Trefftz plane the sheet continues from its root to the axis (the
+    // wing–body trace of slender-body theory behind a closed body; without it the root edge is a
+    // concentrated vortex and its induced drag is spurious). Closure pieces carry no lift term.
+    auto rootOnHull = [&](const Eigen::Vector3d& p) {
+      double R;
+      if (!I.hullRadius(p.x(), R) || std::abs(std::hypot(p.y(), p.z()) - R) > 0.1 * R) return false;
+      for (std::size_t k = 0; k < I.wakes.size(); ++k)
+        if (k != j && I.wakes[k].sheet == w.sheet &&
+            ((I.wakes[k].a - p).norm() < 1e-9 * I.extent || (I.wakes[k].b - p).norm() < 1e-9 * I.extent))
+          return false;  // an inner vertex of the sheet
+      return true;
+    };
+    const Eigen::Vector2d axis = Eigen::Vector2d::Zero();
+    if (rootOnHull(w.a)) closures.push_back({axis, sg.a, Eigen::Vector2d::Zero(), gamma});
+    if (rootOnHull(w.b)) closures.push_back({sg.b, axis, Eigen::Vector2d::Zero(), gamma});
+  }
+  const std::size_t lifting = segs.size();
+  for (auto c : closures) {
+    const Eigen::Vector2d t = c.b - c.a;
+    if (t.norm() < 1e-12 * I.extent) continue;
+    c.n = Eigen::Vector2d(-t.y(), t.x()).normalized();  // the strips' convention: t turned by +90°
+    segs.push_back(c);
   }
   // 2-D potential of the doublet sheets: Γ times the angle the segment subtends / 2π, signed
   // so that it jumps by +Γ from the lower to the upper side.
@@ -993,14 +1017,16 @@ PanelSolver::Trefftz PanelSolver::trefftz(const FlowSolution& flow, double U, do
     };
     sign = angle(mid + eps * s0.n) - angle(mid - eps * s0.n) > 0 ? 1.0 : -1.0;
   }
-  for (const auto& sg : segs) {
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    const auto& sg = segs[k];
     const double ds = (sg.b - sg.a).norm();
     const Eigen::Vector2d mid = 0.5 * (sg.a + sg.b);
     const double h = 1e-3 * ds;
     // ∂φ/∂n is continuous across the sheet; a one-sided difference avoids the jump.
     const double dphidn = sign * (potential(mid + 2 * h * sg.n) - potential(mid + h * sg.n)) / h;
-    t.lift += rho * U * sg.gamma * ds;  // Kutta–Joukowski on each strip
     t.inducedDrag += -0.5 * rho * sg.gamma * dphidn * ds;
+    if (k >= lifting) continue;
+    t.lift += rho * U * sg.gamma * ds;  // Kutta–Joukowski on each strip
     t.gamma.push_back(sg.gamma);
     t.position.push_back(mid.x());
   }

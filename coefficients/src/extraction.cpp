@@ -136,6 +136,34 @@ std::vector<FittedCoefficient> extractCoefficients(const CaptiveTable& table, co
                    {},
                    {}});
   }
+  // The drag of the deflected surfaces, X = (ρ/2) L² X′δδ u² δ²: X′ = X′0 + X′δδ δ² over the sweep's runs
+  // (one speed), so the resistance's Reynolds dependence stays in the constant X′0.
+  auto deflectionDrag = [&](CaptiveTest test, const std::string& name, auto angle) {
+    std::vector<double> squared, axial;
+    for (const auto& r : table.runs)
+      if (r.condition.test == test && onlySwept(r)) squared.push_back(angle(r) * angle(r)), axial.push_back(r.prime[0]);
+    const auto [lo, hi] = std::minmax_element(squared.begin(), squared.end());
+    if (squared.size() < 3 || !(*hi > *lo)) return;
+    FitResult f;
+    try {
+      f = fitLinear({name, name + "_0"}, {squared, std::vector<double>(squared.size(), 1.0)}, axial, o.fit);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(table.source, std::string(toString(test)) + " / " + name, e.what());
+    }
+    out.push_back({name,
+                   f[name],
+                   f.errorOf(name),
+                   f.rSquared,
+                   f.points,
+                   std::sqrt(*lo),
+                   std::sqrt(*hi),
+                   "X' = X'0 + " + name + " d^2 (one speed)",
+                   covarianceOf(f, name),
+                   {},
+                   {}});
+  };
+  deflectionDrag(CaptiveTest::Rudder, "Xdrdr", [](const CaptiveRun& r) { return r.condition.rudder; });
+  deflectionDrag(CaptiveTest::SternPlanes, "Xdsds", [](const CaptiveRun& r) { return r.condition.sternPlanes; });
   return out;
 }
 

@@ -121,9 +121,9 @@ coefficients::CoefficientSet embeddedCoefficientSet(const std::filesystem::path&
   }
   // What the embedded prediction leaves at zero, said in the set rather than left silent.
   set.notes.push_back(
-      "not predicted, zero in the model: Xvv, Xww, Xrr, Xqq, Xdrdr, Xdsds (the second-order drag changes in "
-      "drift, incidence, turning and with deflected surfaces: the panel method's pressure drag is not accurate enough "
-      "for them)");
+      "not predicted, zero in the model: Xvv, Xww, Xrr, Xqq (the second-order drag changes in drift, incidence "
+      "and turning: the panel method's pressure drag is not accurate enough for them); Xdrdr, Xdsds are fitted from "
+      "the deflection runs (their induced drag in the Trefftz plane)");
   set.configuration = fmt::format(
       "{}: hydrodynamic coefficients from the manta panel solver (hull strips by its general method), mass "
       "properties, propulsion and control limits from {}",

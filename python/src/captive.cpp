@@ -159,7 +159,7 @@ void bindCaptive(py::module_& m) {
           }),
           py::arg("deflection") = "linearised", py::arg("wake") = "body",
           py::arg("without") = std::vector<std::string>{},
-          "`without`: corrections to switch off (manta.viscous_corrections; ring-lift the ring wings' Kutta condition)")
+          "`without`: corrections to switch off (manta.viscous_corrections; ring-lift the ring wings' Kutta condition, deflection-drag the linearised deflections' Trefftz-plane drag)")
       .def_readwrite("friction", &cfd::PanelCaptiveOptions::friction)
       .def_readwrite("hull_crossflow", &cfd::PanelCaptiveOptions::hullCrossFlow)
       .def_readwrite("appendage_crossflow", &cfd::PanelCaptiveOptions::appendageCrossFlow)

@@ -418,3 +418,46 @@ TEST(Captive, SteadyRollDampsAndKeepsTheFinsUpwashFree) {
   EXPECT_NEAR(rp.prime[3], -rm.prime[3], 1e-3 * std::abs(rp.prime[3]));
   EXPECT_NEAR(rp.prime[3], bp.prime[3], 1e-9 * std::abs(rp.prime[3]));
 }
+
+// The linearised deflection's drag (PanelCaptiveOptions::deflectionDrag). The turned normals tilt the
+// rudders' normal force by δ without the leading-edge suction of a deflected section: X′δrδr from their
+// pressure is more than twice the Trefftz-plane induced drag. With the Trefftz plane it agrees with
+// the induced drag of the re-meshed deflected rudders (an independent geometry and matrix), and it
+// respects Munk's minimum, D ≥ Y²/(π q b²) over the rudders' tip-to-tip span b; the lateral loads are
+// untouched.
+TEST(Captive, LinearisedDeflectionDragIsTheTrefftzPlaneDrag) {
+  const Vehicle v = suboffPreset("AFF-8");
+  const MeshOptions mesh = MeshOptions::forPanelCount(v, 2500);
+  PanelCaptiveOptions on = potentialOnly(mesh), off = on;
+  off.deflectionDrag = false;
+  auto a = makePanelCaptiveSolver(v, on, kRef), b = makePanelCaptiveSolver(v, off, kRef);
+  const double U = 3.0, delta = 10 * manta::kRadPerDeg, q = 0.5 * kRef.rho * U * U, L = kRef.length;
+  CaptiveCondition tow{CaptiveTest::Straight, U}, plus{CaptiveTest::Rudder, U}, minus = plus;
+  plus.rudder = delta, minus.rudder = -delta;
+  const auto t = a->run(tow), p = a->run(plus), m = a->run(minus), pOff = b->run(plus);
+  EXPECT_NEAR(t.prime[0], b->run(tow).prime[0], 1e-15);  // undeflected: the pressure integral as before
+  for (int k = 1; k < 6; ++k) EXPECT_NEAR(p.prime[k], pOff.prime[k], 1e-12) << k;
+  EXPECT_NEAR(p.prime[0], m.prime[0], 1e-9);  // even in δ
+  const double Xdd = (p.prime[0] - t.prime[0]) / (delta * delta),
+               XddOff = (pOff.prime[0] - t.prime[0]) / (delta * delta);
+  // The re-meshed rudders at +10°: their Trefftz-plane induced drag.
+  Vehicle deflected = v;
+  for (auto& w : deflected.wings) w.setCommands(delta, 0, 0);
+  const PanelSolver g(buildMesh(deflected, mesh));
+  const Eigen::Vector3d V(U, 0, 0), zero = Eigen::Vector3d::Zero(), origin(-kRef.originAftOfNose, 0, 0);
+  const auto flow = g.steadyMotion(V, zero, origin);
+  const double D = g.trefftz(flow, U, kRef.rho).inducedDrag, Y = g.motionLoads(flow, V, zero, kRef.rho, origin)[1];
+  double span = 0;
+  for (const auto& part : g.mesh().parts)
+    if (part.name.find("rudder") != std::string::npos)
+      for (int i = part.firstPanel; i < part.firstPanel + part.panelCount; ++i)
+        for (int k : g.mesh().panels[i]) span = std::max(span, 2 * std::abs(g.mesh().vertices[k].z()));
+  const double XddGeometry = -D / (q * L * L * delta * delta), munk = Y * Y / (M_PI * q * span * span);
+  std::printf("X'drdr: Trefftz %.5f, turned-normal pressure %.5f, re-meshed Trefftz %.5f; D %.2f N >= %.2f N\n", Xdd,
+              XddOff, XddGeometry, D, munk);
+  EXPECT_LT(Xdd, 0.0);
+  EXPECT_TRUE(manta::test::relNear(Xdd, XddGeometry, 0.15));
+  EXPECT_GT(XddOff / Xdd, 2.0);
+  EXPECT_GT(D, munk);
+  EXPECT_GT(-Xdd * q * L * L * delta * delta, munk);
+}

@@ -49,6 +49,14 @@ CaptiveTable synthetic(double noise, unsigned seed) {
     r.condition.rudder = d * manta::kRadPerDeg;
     r.prime[1] = 0.0059 * r.condition.rudder + 0.002 * odd(r.condition.rudder) + e(rng);
     r.prime[5] = -0.0022 * r.condition.rudder - 0.0009 * odd(r.condition.rudder) + e(rng);
+    r.prime[0] = -0.00130 - 0.0028 * r.condition.rudder * r.condition.rudder + e(rng);
+    t.runs.push_back(r);
+  }
+  // Straight tows at two speeds, X′ falling with the Reynolds number: the rudder's drag is fitted
+  // within its sweep (one speed), not against the mean X′uu.
+  for (auto [U, X] : {std::pair{3.0, -0.00135}, std::pair{3.3436, -0.00130}}) {
+    CaptiveRun r = runOf({CaptiveTest::Straight, U});
+    r.prime[0] = X + e(rng);
     t.runs.push_back(r);
   }
   return t;
@@ -86,6 +94,8 @@ TEST(Extraction, RecoversKnownCoefficients) {
   EXPECT_NEAR(valueOf(c, "Nr"), -0.0044, 1e-11);
   EXPECT_NEAR(valueOf(c, "Ydr"), 0.0059, 1e-12);
   EXPECT_NEAR(valueOf(c, "Ndr"), -0.0022, 1e-12);
+  EXPECT_NEAR(valueOf(c, "Xdrdr"), -0.0028, 1e-12);
+  EXPECT_NEAR(valueOf(c, "Xuu"), -0.001325, 1e-12);
 }
 
 // With noise, the estimates fall inside their 2σ intervals in at least 90 % of seeded trials

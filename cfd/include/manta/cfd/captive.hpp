@@ -121,6 +121,13 @@ struct PanelCaptiveOptions {
   /// Ring wings lift (Kutta condition on their trailing-edge circle; MeshOptions::ringKutta, which
   /// the solver sets from this field whatever `mesh` says).
   bool ringLift = true;
+  /// The axial force of a linearised deflection (DeflectionModel::Linearised) from the Trefftz
+  /// plane: the run's X is that of the same motion without the deflection, less the induced drag
+  /// the deflection adds (PanelSolver::trefftz, the roots' circulation continued across the
+  /// closing hull). The turned normals tilt the surface's normal force by δ and carry none of the
+  /// leading-edge suction of the deflected section, which gives X′δδ nearly twice the re-meshed
+  /// geometry's; false keeps the pressure integral on the turned normals.
+  bool deflectionDrag = true;
   void validate() const { mesh.validate(); }
   /// Calls visit(name, value) for every field that changes a result (the mesh's too): the
   /// campaign key of the database is built from it, so a field added above must be listed here
@@ -134,13 +141,14 @@ struct PanelCaptiveOptions {
     visit("appendage_crossflow", appendageCrossFlow), visit("hull_lift", hullViscousLift);
     visit("hopkins_crossflow", hopkinsCrossFlow), visit("appendage_bl", appendageBoundaryLayer);
     visit("tail_wake", tailInHullWake), visit("section_lift", viscousSectionLift);
-    visit("ring_lift", ringLift);
+    visit("ring_lift", ringLift), visit("deflection_drag", deflectionDrag);
   }
 };
 
 /// The corrections of the embedded solver by name, as the command line switches them off
 /// (--without friction,tail-wake,…) and Python names them: each the switch it clears. All are
-/// viscous corrections but "ring-lift", the ring wings' Kutta condition (ringLift).
+/// viscous corrections but "ring-lift", the ring wings' Kutta condition (ringLift), and
+/// "deflection-drag", the linearised deflection's axial force from the Trefftz plane.
 struct ViscousCorrection {
   std::string_view name;
   void (*switchOff)(PanelCaptiveOptions&);
@@ -154,7 +162,8 @@ inline constexpr ViscousCorrection kViscousCorrections[] = {
     {"boundary-layer", [](PanelCaptiveOptions& o) { o.appendageBoundaryLayer = false; }},
     {"tail-wake", [](PanelCaptiveOptions& o) { o.tailInHullWake = false; }},
     {"section-lift", [](PanelCaptiveOptions& o) { o.viscousSectionLift = false; }},
-    {"ring-lift", [](PanelCaptiveOptions& o) { o.ringLift = false; }}};
+    {"ring-lift", [](PanelCaptiveOptions& o) { o.ringLift = false; }},
+    {"deflection-drag", [](PanelCaptiveOptions& o) { o.deflectionDrag = false; }}};
 /// Switches the named corrections off; throws std::invalid_argument for an unknown name.
 void switchOffCorrections(PanelCaptiveOptions& options, const std::vector<std::string>& names);
 

@@ -143,6 +143,9 @@ class PanelSolver {
   /// Trefftz-plane analysis of the wakes (strengths flow.wakeStrength when set, else the
   /// trailing-edge jumps of flow.phi) for an onset flow of speed U along −x: lift
   /// L = ρ U ∑ Γ Δs (along each strip's upper normal) and induced drag D = −(ρ/2) ∑ Γ ∂φ/∂n Δs.
+  /// A sheet whose root lies on the hull continues in the Trefftz plane from its root to the
+  /// hull's axis with its root circulation (the trace behind a closed body, which carries the root
+  /// circulation aft and sheds it across its axis); those pieces enter the drag, not the lift.
   struct Trefftz {
     double lift = 0, inducedDrag = 0;     ///< [N]
     std::vector<double> gamma, position;  ///< Γ per wake strip [m²/s] and strip-centre y [m]
