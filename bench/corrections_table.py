@@ -18,10 +18,10 @@ import sys
 import tempfile
 
 CORRECTIONS = ["friction", "hull-crossflow", "appendage-crossflow", "hull-lift", "boundary-layer", "tail-wake",
-               "section-lift"]
+               "tail-vortex", "section-lift"]
 LINEAR = ["Yv", "Nv", "Zw", "Mw", "Yr", "Nr", "Zq", "Mq", "Ydr", "Ndr", "Zds", "Mds", "Kv", "Kdr", "Xuu"]
 COLUMNS = [("potential", []), ("+ hull lift", ["hull-lift"]), ("+ boundary layer", ["boundary-layer"]),
-           ("+ tail wake", ["tail-wake"]), ("+ section lift", ["section-lift"]), ("+ cross-flow drag", ["hull-crossflow", "appendage-crossflow"]),
+           ("+ tail wake", ["tail-wake"]), ("+ hull lift + tail vortex", ["hull-lift", "tail-vortex"]), ("+ section lift", ["section-lift"]), ("+ cross-flow drag", ["hull-crossflow", "appendage-crossflow"]),
            ("+ friction", ["friction"]), ("all", CORRECTIONS)]
 # For a vehicle with a ring wing: all corrections with the ring non-lifting (--without ring-lift), the
 # model before the ring's Kutta condition. The ring lifts in every other column.
@@ -29,7 +29,7 @@ RING_COLUMN = ("all, ring non-lifting", CORRECTIONS)
 
 
 def has_ring(vehicle):
-    return re.search(r'(AFF-[67]|Roddy-1|ring)', open(vehicle).read()) is not None
+    return re.search(r'(AFF-[67]|Roddy-1|^\s*\[\[ring_wing\]\])', open(vehicle).read(), re.M) is not None
 
 
 def reference_of(vehicle):

@@ -75,6 +75,25 @@ class PanelCaptiveSolver final : public CaptiveSolver {
                    entry.solver->motionLoads(axial, Vaxial, roll, ref_.rho, origin, bc, &w);
       }
     }
+    // The afterbody's vortex pair at the tail (tailVortex): the fins' lift in a uniform cross-flow equal
+    // to the hull's at ξ0 (body-point velocity there), weighted per fin by the pair's induced incidence.
+    if (options_.tailVortex && options_.hullViscousLift) {
+      const Eigen::Vector3d atSeparation = V + Omega.cross(Eigen::Vector3d(-separation_, 0, 0) - origin);
+      const Eigen::Vector2d cross(-atSeparation.y(), -atSeparation.z());  // the fluid's, relative to the hull
+      if (cross.norm() > 1e-9 * c.speed) {
+        std::vector<double> w = vortexWeights(entry, cross.normalized());
+        if (!w.empty()) {
+          if (scale)
+            for (std::size_t i = 0; i < w.size(); ++i) w[i] *= (*scale)[i];
+          const Eigen::Vector3d Vuniform(V.x(), atSeparation.y(), atSeparation.z()), Vaxial(V.x(), 0, 0),
+              roll(Omega.x(), 0, 0);
+          const auto uniform = entry.solver->steadyMotion(Vuniform, roll, origin, bc, kappa);
+          const auto axial = entry.solver->steadyMotion(Vaxial, roll, origin, bc, kappa);
+          r.loads += entry.solver->motionLoads(uniform, Vuniform, roll, ref_.rho, origin, bc, &w) -
+                     entry.solver->motionLoads(axial, Vaxial, roll, ref_.rho, origin, bc, &w);
+        }
+      }
+    }
     // Linearised deflection: X from the Trefftz plane (PanelCaptiveOptions::deflectionDrag). The
     // induced drag of a surface in the hull's boundary layer falls with the square of its lift
     // there (strip theory scales the pressure, not the wake), so the increment is scaled by the
@@ -185,6 +204,60 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     }
     e.wakeWeights = std::move(weight);
     return *e.wakeWeights;
+  }
+  // Per panel, the afterbody vortex pair's weight for a cross-flow at ξ0 along `along` (unit, y–z of
+  // body axes, the fluid's direction): ū (1 + τ)² / K_W(B)² on the panels of each fin aft of ξ0, ū the
+  // pair's chord-weighted induced velocity normal to the fin over the cross-flow's component there.
+  std::vector<double> vortexWeights(Entry& e, const Eigen::Vector2d& along) const {
+    const HullProfile& hull = *e.vehicle.hull;
+    const double L = hull.length(), a0 = hull.radius(separation_);
+    const SeparatedVortexPair pair = foepplVortexPair(munkFactor(L / (2 * hullMaxRadius(hull))));
+    const Eigen::Vector2d lateral(-along.y(), along.x());
+    std::map<std::string, double> weightOf;
+    for (const auto& w : e.vehicle.wings) {
+      const double sMid = w.leadingEdgeAt(w.rootRadius) + 0.5 * w.rootChord;
+      if (sMid <= separation_) continue;
+      const Eigen::Vector3d es = w.spanDirection(), et = w.thicknessDirection();
+      const Eigen::Vector2d span(es.y(), es.z()), normal(et.y(), et.z());
+      const double facing = along.dot(normal);
+      if (std::abs(facing) < 1e-6) continue;  // parallel to the cross-flow: no lift from it, none induced
+      const double a = hull.radius(sMid), root = std::max(exposedRootRadius(w, hull), a), tip = w.tipRadius();
+      double induced = 0, chords = 0;
+      constexpr int n = 40;
+      for (int k = 0; k < n; ++k) {
+        const double r = root + (k + 0.5) / n * (tip - root), chord = w.chordAt(r);
+        const Eigen::Vector2d p = r * span;
+        const Eigen::Vector2d u = vortexPairVelocity(pair, a0, a, {p.dot(along), p.dot(lateral)});
+        induced += chord * (u.x() * along + u.y() * lateral).dot(normal), chords += chord;
+      }
+      const double ubar = induced / chords / facing;
+      const double tau = std::clamp(a / tip, 0.0, 0.99), K = bodyUpwashFactor(tau);
+      weightOf[w.name] = weightOf[w.name + "_tip"] = ubar * (1 + tau) * (1 + tau) / (K * K);
+    }
+    // A ring wing's lift follows the cos θ part of the radial velocity round it (θ from the cross-flow),
+    // which potential flow gives as (1 − a²/R²) of the cross-flow (the local hull's doublet); the pair
+    // changes it by c/(1 − a²/R²), c the pair's cos θ part at the ring's mid-chord circle.
+    for (const auto& ring : e.vehicle.rings) {
+      const auto [so, ro] = ring.point(0.5, +1);
+      const auto [si, ri] = ring.point(0.5, -1);
+      const double sMid = 0.5 * (so + si), R = 0.5 * (ro + ri);
+      if (sMid <= separation_) continue;
+      const double a = hull.radius(std::clamp(sMid, 0.0, L)), blockage = 1 - a * a / (R * R);
+      constexpr int n = 72;
+      double c = 0;
+      for (int k = 0; k < n; ++k) {
+        const double theta = 2 * M_PI * (k + 0.5) / n;
+        const Eigen::Vector2d u = vortexPairVelocity(pair, a0, a, {R * std::cos(theta), R * std::sin(theta)});
+        c += (u.x() * std::cos(theta) + u.y() * std::sin(theta)) * std::cos(theta) * 2 / n;
+      }
+      if (blockage > 0) weightOf[ring.name] = c / blockage;
+    }
+    if (weightOf.empty()) return {};
+    const auto names = partNames(*e.solver);
+    std::vector<double> weight(names.size(), 0.0);
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (const auto it = weightOf.find(*names[i]); it != weightOf.end()) weight[i] = it->second;
+    return weight;
   }
   // The local dynamic-pressure ratio (u/U)² of each appendage panel in the hull's boundary
   // layer at speed U (1 on the hull and outside the layer); computed once per speed.

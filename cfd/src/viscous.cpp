@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 
 namespace manta::cfd {
@@ -189,6 +190,39 @@ double bodyUpwashFactor(double tau) {
   const double t2 = tau * tau, t4 = t2 * t2, d = 1 / tau - tau;
   const double num = (1 + t4) * (0.5 * std::atan(0.5 * d) + M_PI / 4) - t2 * (d + 2 * std::atan(tau));
   return 2 / M_PI * num / ((1 - tau) * (1 - tau));
+}
+
+SeparatedVortexPair foepplVortexPair(double k) {
+  if (!(k > 0 && k <= 1)) throw std::invalid_argument("foepplVortexPair: Munk's factor must lie in (0, 1]");
+  // On Föppl's curve (a = 1): r = l + sqrt(l² + 1); the impulse grows monotonically with l.
+  auto member = [](double l) {
+    const double r = l + std::sqrt(l * l + 1), G = -4 * M_PI * l * (1 - std::pow(r, -4));
+    return SeparatedVortexPair{std::sqrt(r * r - l * l), l, G};
+  };
+  auto impulse = [&](double l) {
+    const auto p = member(l);
+    const double r2 = p.downstream * p.downstream + l * l;
+    return -2 * p.circulation * l * (1 - 1 / r2);
+  };
+  double lo = 0, hi = 10;
+  for (int i = 0; i < 200 && hi - lo > 1e-14; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (impulse(mid) < k * M_PI ? lo : hi) = mid;
+  }
+  return member(0.5 * (lo + hi));
+}
+
+Eigen::Vector2d vortexPairVelocity(const SeparatedVortexPair& pair, double a0, double a, const Eigen::Vector2d& point) {
+  using C = std::complex<double>;
+  const C z(point.x(), point.y());
+  C w = 0;  // u − i v
+  for (int side : {+1, -1}) {
+    const C zk(pair.downstream * a0, side * pair.lateral * a0);
+    const double G = side * pair.circulation * a0;  // per unit cross-flow speed
+    const C image = a * a / std::conj(zk);
+    w += C(0, -G / (2 * M_PI)) / (z - zk) + C(0, G / (2 * M_PI)) / (z - image);
+  }
+  return {w.real(), -w.imag()};
 }
 
 double potentialSectionLiftSlope(double t) {

@@ -461,3 +461,31 @@ TEST(Captive, LinearisedDeflectionDragIsTheTrefftzPlaneDrag) {
   EXPECT_GT(D, munk);
   EXPECT_GT(-Xdd * q * L * L * delta * delta, munk);
 }
+
+// The afterbody's vortex pair at the tail: in drift it lowers the fins' side force (the pair opposes the
+// cross-flow across the rudders' span) and keeps ±β mirrored; a deflection without cross-flow is
+// untouched, and without the hull lift (whose force is the pair's impulse) there is no pair.
+TEST(Captive, TailVortexActsOnTheCrossFlowShareOnly) {
+  const Vehicle v = suboffPreset("AFF-8");
+  PanelCaptiveOptions on, off, noLift, noLiftOff;
+  on.mesh = off.mesh = noLift.mesh = noLiftOff.mesh = MeshOptions::forPanelCount(v, 1500);
+  off.tailVortex = false;
+  noLift.hullViscousLift = noLiftOff.hullViscousLift = false;
+  noLiftOff.tailVortex = false;
+  auto a = makePanelCaptiveSolver(v, on, kRef), b = makePanelCaptiveSolver(v, off, kRef);
+  CaptiveCondition rudder{CaptiveTest::Rudder, 3.3436}, drift{CaptiveTest::Drift, 3.0}, mirror = drift;
+  rudder.rudder = 10 * manta::kRadPerDeg;
+  drift.drift = 6 * manta::kRadPerDeg, mirror.drift = -drift.drift;
+  const auto ra = a->run(rudder), rb = b->run(rudder);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(ra.prime[k], rb.prime[k], 1e-12) << k;
+  const auto da = a->run(drift), db = b->run(drift), ma = a->run(mirror);
+  EXPECT_GT(da.prime[1], 0.0);
+  EXPECT_LT(da.prime[1], 0.97 * db.prime[1]);
+  EXPECT_GT(da.prime[1], 0.75 * db.prime[1]);
+  EXPECT_LT(std::abs(da.prime[5]), std::abs(db.prime[5]) * 1.2);
+  EXPECT_NEAR(ma.prime[1], -da.prime[1], 1e-9);
+  EXPECT_NEAR(ma.prime[5], -da.prime[5], 1e-9);
+  const auto na = makePanelCaptiveSolver(v, noLift, kRef)->run(drift),
+             nb = makePanelCaptiveSolver(v, noLiftOff, kRef)->run(drift);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(na.prime[k], nb.prime[k], 1e-12) << k;
+}

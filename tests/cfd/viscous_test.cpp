@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <sstream>
 
@@ -262,4 +263,35 @@ TEST(Viscous, RingWingLiftingLineAndCirculationFactor) {
   EXPECT_LT(byHand, 0.96);
   r.leadingEdgeRadius = r.trailingEdgeRadius = 1e-5 * c;  // a very short ring: section-independent
   EXPECT_NEAR(viscousCirculationFactor(r), 1.0, 1e-4);
+}
+
+// The afterbody's Föppl pair: on Föppl's curve r² − a² = 2 r l with Γ = 4π V l (1 − a⁴/r⁴) (Milne-Thomson
+// §13.51), standing (the stream, the body's doublet and the rest of the vortex system leave the vortex at
+// rest: the self-induced field cancels in the mean over four points round it), its impulse the cross
+// force Hopkins' model keeps, (k2 − k1) π ρ a² V per unit length, and opposing the cross-flow between
+// the vortices.
+TEST(Viscous, FoepplPairStandsAndCarriesTheHopkinsImpulse) {
+  for (double k : {0.5, 0.96}) {
+    const auto p = foepplVortexPair(k);
+    const double r = std::hypot(p.downstream, p.lateral);
+    EXPECT_NEAR(r * r - 1, 2 * r * p.lateral, 1e-12);
+    EXPECT_NEAR(p.circulation, -4 * M_PI * p.lateral * (1 - std::pow(r, -4)), 1e-12);
+    EXPECT_NEAR(-2 * p.circulation * p.lateral * (1 - 1 / (r * r)), k * M_PI, 1e-9);
+    const std::complex<double> z0(p.downstream, p.lateral);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    const double eps = 1e-4;
+    for (std::complex<double> d : {std::complex<double>(eps, 0), {-eps, 0}, {0, eps}, {0, -eps}}) {
+      const auto z = z0 + d;
+      const auto stream = 1.0 - 1.0 / (z * z);  // u − i v of the cross-flow past the unit circle
+      mean +=
+          0.25 * (vortexPairVelocity(p, 1, 1, {z.real(), z.imag()}) + Eigen::Vector2d(stream.real(), -stream.imag()));
+    }
+    EXPECT_LT(mean.norm(), 1e-6) << "k = " << k;
+    EXPECT_LT(vortexPairVelocity(p, 1, 1, {p.downstream, 0}).x(), -0.5);
+  }
+  // SUBOFF's k2 − k1: the pair stands 1.52 radii behind the axis, 0.48 radii to each side.
+  const auto s = foepplVortexPair(munkFactor(8.575));
+  EXPECT_NEAR(s.downstream, 1.52, 0.01);
+  EXPECT_NEAR(s.lateral, 0.48, 0.01);
+  EXPECT_THROW(foepplVortexPair(0.0), std::invalid_argument);
 }

@@ -53,6 +53,7 @@ TEST(Campaign, EverySettingOfTheEmbeddedSolverChangesTheKey) {
       {"tailInHullWake", [](O& o) { o.tailInHullWake = false; }},
       {"viscousSectionLift", [](O& o) { o.viscousSectionLift = false; }},
       {"deflectionDrag", [](O& o) { o.deflectionDrag = false; }},
+      {"tailVortex", [](O& o) { o.tailVortex = false; }},
   };
   const cfd::CaptiveReference ref{998.13, 1.0e-6, 4.261, 2.013};
   std::set<std::string> keys = {campaignSettings(O{}, ref)};

@@ -113,6 +113,16 @@ struct PanelCaptiveOptions {
   /// carries over onto the hull (K_B(W) = (1 + τ)² − K_W(B), Pitts, Nielsen & Kaattari 1957) falls
   /// with it. Its loads from its own deflection are unchanged.
   bool tailInHullWake = true;
+  /// The separated afterbody's vortex pair at the tail: the vorticity that carries Hopkins' viscous
+  /// hull lift leaves the hull at ξ0 as a Föppl standing pair (viscous.hpp, foepplVortexPair) whose
+  /// impulse is the cross force the hull keeps, and trails aft along the body axis. A fin aft of ξ0
+  /// takes the pair's induced velocity normal to it (chord-weighted over its exposed span, the local
+  /// hull radius holding the images) as a change of its incidence: its lift and its carry-over onto
+  /// the hull change by that fraction of those in a uniform cross-flow equal to the hull's at ξ0
+  /// (slender-body interference, Pitts, Nielsen & Kaattari 1957: weight ū (1 + τ)² / K_W(B)²). A ring
+  /// wing aft of ξ0 takes the cos θ part of the pair's radial velocity round it. Acts only with
+  /// hullViscousLift, whose force is the pair's impulse.
+  bool tailVortex = true;
   /// Viscous lift slope of the sail, fins, planes and ring wings: each sheds κ times its Kutta circulation,
   /// κ = viscousCirculationFactor (viscous.hpp: the measured section slope 0.9 · 2π of Whicker &
   /// Fehlner 1958 against the section's potential-flow slope, through the Polhamus lift slope of
@@ -140,7 +150,8 @@ struct PanelCaptiveOptions {
     visit("friction", friction), visit("hull_crossflow", hullCrossFlow);
     visit("appendage_crossflow", appendageCrossFlow), visit("hull_lift", hullViscousLift);
     visit("hopkins_crossflow", hopkinsCrossFlow), visit("appendage_bl", appendageBoundaryLayer);
-    visit("tail_wake", tailInHullWake), visit("section_lift", viscousSectionLift);
+    visit("tail_wake", tailInHullWake), visit("tail_vortex", tailVortex);
+    visit("section_lift", viscousSectionLift);
     visit("ring_lift", ringLift), visit("deflection_drag", deflectionDrag);
   }
 };
@@ -161,6 +172,7 @@ inline constexpr ViscousCorrection kViscousCorrections[] = {
     {"hopkins-crossflow", [](PanelCaptiveOptions& o) { o.hopkinsCrossFlow = false; }},
     {"boundary-layer", [](PanelCaptiveOptions& o) { o.appendageBoundaryLayer = false; }},
     {"tail-wake", [](PanelCaptiveOptions& o) { o.tailInHullWake = false; }},
+    {"tail-vortex", [](PanelCaptiveOptions& o) { o.tailVortex = false; }},
     {"section-lift", [](PanelCaptiveOptions& o) { o.viscousSectionLift = false; }},
     {"ring-lift", [](PanelCaptiveOptions& o) { o.ringLift = false; }},
     {"deflection-drag", [](PanelCaptiveOptions& o) { o.deflectionDrag = false; }}};

@@ -110,6 +110,25 @@ double boundaryLayerDynamicPressureRatio(double y, double delta);
 /// radius over the fin's tip radius. 1 at τ = 0, 2 at τ = 1. It is the body's upwash on the fin.
 double bodyUpwashFactor(double radiusOverTipRadius);
 
+/// The separated afterbody's standing vortex pair (Föppl 1913; Milne-Thomson, Theoretical
+/// Hydrodynamics, §13.51), in the cross-flow plane of a circle of radius a in a uniform cross-flow V:
+/// two vortices of circulation ∓Γ at (d, ±l) behind it (d along V) with their images, standing on
+/// Föppl's curve r² − a² = 2 r l with Γ = 4π V l (1 − a⁴/r⁴). The member taken is the one whose
+/// impulse, 2ρΓ l (1 − a²/r²) per unit length, is the cross force Hopkins' model (hullViscousLiftLoads)
+/// leaves in the wake, ρ (k2 − k1) π a² V: the vorticity that carries the viscous hull lift. Lengths in
+/// units of a, Γ in units of V a (the pair's shape does not depend on the cross-flow speed).
+struct SeparatedVortexPair {
+  double downstream = 0, lateral = 0;  ///< d/a, l/a
+  double circulation = 0;              ///< Γ/(V a) of the vortex at +l (negative: it turns against V)
+};
+SeparatedVortexPair foepplVortexPair(double munkFactor);
+
+/// Velocity per unit cross-flow speed induced by that pair (shed where the hull's radius is a0 [m]) at
+/// `point` [m] of a cross-flow plane where the hull's radius is `a` [m] (its images are in that circle):
+/// 2-D, in the pair's frame (first component along the cross-flow V, second along +l). The pair's own
+/// field, without the uniform stream and the local body's doublet; between the vortices it opposes V.
+Eigen::Vector2d vortexPairVelocity(const SeparatedVortexPair& pair, double a0, double a, const Eigen::Vector2d& point);
+
 /// Lift-curve slope of a symmetric section in potential flow, 2π (1 + 4/(3√3) t/c) [1/rad]: exact
 /// for a Joukowski section of thickness ratio t/c (Abbott & von Doenhoff 1959, Theory of Wing
 /// Sections, §4.3; Katz & Plotkin 2001, §6.7), the slope a thick section has in a panel method.
