@@ -104,8 +104,10 @@ class PanelCaptiveSolver final : public CaptiveSolver {
       const auto untouched = entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin, nullptr, scale);
       double lift = 1;
       if (scale) {
-        const auto full = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc) -
-                          entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin);
+        // A plain vector, not `auto`: the difference of two temporaries is an Eigen expression that
+        // would refer to them after this statement.
+        const Eigen::Matrix<double, 6, 1> full = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc) -
+                                                 entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin);
         const double unscaled = full.segment<2>(1).norm();
         if (unscaled > 0) lift = (turned - untouched).segment<2>(1).norm() / unscaled;
       }
