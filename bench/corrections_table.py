@@ -18,11 +18,11 @@ import sys
 import tempfile
 
 CORRECTIONS = ["friction", "hull-crossflow", "appendage-crossflow", "hull-lift", "boundary-layer", "tail-wake",
-               "tail-vortex", "section-lift"]
+               "tail-vortex", "section-lift", "junction-drag"]
 LINEAR = ["Yv", "Nv", "Zw", "Mw", "Yr", "Nr", "Zq", "Mq", "Ydr", "Ndr", "Zds", "Mds", "Kv", "Kdr", "Xuu"]
 COLUMNS = [("potential", []), ("+ hull lift", ["hull-lift"]), ("+ boundary layer", ["boundary-layer"]),
            ("+ tail wake", ["tail-wake"]), ("+ hull lift + tail vortex", ["hull-lift", "tail-vortex"]), ("+ section lift", ["section-lift"]), ("+ cross-flow drag", ["hull-crossflow", "appendage-crossflow"]),
-           ("+ friction", ["friction"]), ("all", CORRECTIONS)]
+           ("+ friction", ["friction", "junction-drag"]), ("all", CORRECTIONS)]
 # For a vehicle with a ring wing: all corrections with the ring non-lifting (--without ring-lift), the
 # model before the ring's Kutta condition. The ring lifts in every other column.
 RING_COLUMN = ("all, ring non-lifting", CORRECTIONS)

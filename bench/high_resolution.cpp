@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     PanelCaptiveOptions o;
     o.mesh = MeshOptions::forPanelCount(v, std::atoi(argv[i]));
     o.friction = o.hullCrossFlow = o.appendageCrossFlow = o.hullViscousLift = o.appendageBoundaryLayer =
-        o.tailInHullWake = o.viscousSectionLift = false;
+        o.tailInHullWake = o.viscousSectionLift = o.dAlembert = false;
     const auto t0 = std::chrono::steady_clock::now();
     auto s = makePanelCaptiveSolver(v, o, ref);
     CaptiveCondition tow{CaptiveTest::Straight, 3.0}, drift{CaptiveTest::Drift, 3.0},

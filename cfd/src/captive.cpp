@@ -69,6 +69,18 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     const std::vector<double>* kappa = options_.viscousSectionLift ? &circulationScale(entry) : nullptr;
     const auto flow = entry.solver->steadyMotion(V, Omega, origin, bc, kappa);
     r.loads = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, scale);
+    // d'Alembert: the undeflected axial flow's exact axial force is its induced drag (Trefftz
+    // plane), and what the pressure integral gives beyond it is the discretisation's residue
+    // (and the boundary-layer scale's, which breaks the closed-surface balance); that residue,
+    // scaled with u², is taken out of every run, so friction and junction drag alone carry the
+    // resistance. It vanishes as the mesh is refined (docs/panel_method.md, d'Alembert's row).
+    if (options_.dAlembert && V.x() != 0) {
+      const Eigen::Vector3d axialOnly(V.x(), 0, 0);
+      const auto still = entry.solver->steadyMotion(axialOnly, Eigen::Vector3d::Zero(), origin, nullptr, kappa);
+      const double pressure =
+          entry.solver->motionLoads(still, axialOnly, Eigen::Vector3d::Zero(), ref_.rho, origin, nullptr, scale)[0];
+      r.loads[0] -= pressure + entry.solver->trefftz(still, std::abs(V.x()), ref_.rho).inducedDrag;
+    }
     // The axial flow alone (same deflections and roll rate), the reference of both tail corrections
     // below: solved once, when the first of them needs it.
     const Eigen::Vector3d Vaxial(V.x(), 0, 0), roll(Omega.x(), 0, 0);
@@ -133,7 +145,9 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     // loads are the cross-flow model's (resolving the drag along the motion instead would add
     // a spurious linear side force −R sin β).
     if (options_.friction) {
-      const double drag = resistance(entry.vehicle, entry.solver->mesh(), c.speed, ref_.rho, ref_.nu).total;
+      const double drag = resistance(entry.vehicle, entry.solver->mesh(), c.speed, ref_.rho, ref_.nu,
+                                     {.junctionDrag = options_.junctionDrag})
+                              .total;
       r.loads[0] -= drag * V.x() / c.speed;
     }
     // Hull viscous lift: the afterbody's potential cross force lost to separation (Hopkins 1951).

@@ -29,10 +29,28 @@ double schoenherr(double Re) {
 double hoernerBodyFormFactor(double d) { return 1 + 1.5 * std::pow(d, 1.5) + 7 * std::pow(d, 3); }
 double hoernerSectionFormFactor(double t) { return 1 + 2 * t + 60 * std::pow(t, 4); }
 
+double hoernerJunctionDragArea(double tc, double t) {
+  if (!(tc > 0 && t >= 0)) throw std::invalid_argument("hoernerJunctionDragArea: t/c must be positive, t not negative");
+  return std::max(0.0, 0.75 * tc - 0.0003 / (tc * tc)) * t * t;
+}
+
+namespace {
+// Whether a wing's tip ends in a ring wing's section (a ring strut): the tip's mid-chord point lies
+// within the ring's thickness of its chord line, between its leading and trailing edges.
+bool tipMeetsRing(const Wing& w, const RingWing& ring) {
+  const double r = w.tipRadius(), s = w.leadingEdgeAt(r) + 0.5 * w.chordAt(r);
+  if (s < ring.leadingEdge || s > ring.trailingEdge) return false;
+  const double C = std::hypot(ring.trailingEdge - ring.leadingEdge, ring.trailingEdgeRadius - ring.leadingEdgeRadius);
+  const double f = (s - ring.leadingEdge) / (ring.trailingEdge - ring.leadingEdge);
+  const double chordLine = ring.leadingEdgeRadius + f * (ring.trailingEdgeRadius - ring.leadingEdgeRadius);
+  return std::abs(r - chordLine) <= ring.thickness * C;
+}
+}  // namespace
+
 ResistanceBreakdown resistance(const Vehicle& v, const SurfaceMesh& mesh, double U, double rho, double nu,
-                               FrictionLine line) {
+                               const ResistanceOptions& options) {
   if (!(U > 0 && rho > 0 && nu > 0)) throw std::invalid_argument("resistance: U, rho and nu must be positive");
-  auto cf = [&](double Re) { return line == FrictionLine::Ittc1957 ? ittc1957(Re) : schoenherr(Re); };
+  auto cf = [&](double Re) { return options.line == FrictionLine::Ittc1957 ? ittc1957(Re) : schoenherr(Re); };
   const double q = 0.5 * rho * U * U;
   ResistanceBreakdown out;
   auto partArea = [&](const std::string& name, bool withCaps) {
@@ -80,6 +98,22 @@ ResistanceBreakdown resistance(const Vehicle& v, const SurfaceMesh& mesh, double
     p.drag = q * p.wettedArea * p.frictionCoefficient * p.formFactor;
     out.parts.push_back(p);
   }
+  // Junctions: Hoerner's interference drag on the section where it meets the hull (the exposed
+  // root, whose chord is the root's on the hull) and, for a strut, where its tip meets a ring.
+  if (options.junctionDrag)
+    for (const auto& w : v.wings) {
+      const double tc = w.section.thickness;
+      const double root = exposedRootRadius(w, *v.hull);
+      const double sRoot = std::clamp(w.leadingEdgeAt(root) + 0.5 * w.chordAt(root), 0.0, v.hull->length());
+      if (root > w.rootRadius || w.rootRadius <= v.hull->radius(sRoot)) {
+        const double c = w.chordAt(root);
+        out.parts.push_back({w.name + " root", 0, U * c / nu, 0, 0, q * hoernerJunctionDragArea(tc, tc * c)});
+      }
+      for (const auto& ring : v.rings)
+        if (tipMeetsRing(w, ring))
+          out.parts.push_back(
+              {w.name + " tip", 0, U * w.tipChord / nu, 0, 0, q * hoernerJunctionDragArea(tc, tc * w.tipChord)});
+    }
   for (const auto& p : out.parts) out.total += p.drag;
   return out;
 }

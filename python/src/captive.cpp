@@ -159,8 +159,12 @@ void bindCaptive(py::module_& m) {
           }),
           py::arg("deflection") = "linearised", py::arg("wake") = "body",
           py::arg("without") = std::vector<std::string>{},
-          "`without`: corrections to switch off (manta.viscous_corrections; ring-lift the ring wings' Kutta condition, deflection-drag the linearised deflections' Trefftz-plane drag)")
+          "`without`: corrections to switch off (manta.viscous_corrections; ring-lift the ring wings' Kutta condition, "
+          "deflection-drag the linearised deflections' Trefftz-plane drag, dalembert the axial flow's pressure-drag "
+          "residue taken out)")
       .def_readwrite("friction", &cfd::PanelCaptiveOptions::friction)
+      .def_readwrite("junction_drag", &cfd::PanelCaptiveOptions::junctionDrag)
+      .def_readwrite("dalembert", &cfd::PanelCaptiveOptions::dAlembert)
       .def_readwrite("hull_crossflow", &cfd::PanelCaptiveOptions::hullCrossFlow)
       .def_readwrite("appendage_crossflow", &cfd::PanelCaptiveOptions::appendageCrossFlow)
       .def_readwrite("hull_lift", &cfd::PanelCaptiveOptions::hullViscousLift)

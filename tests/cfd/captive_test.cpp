@@ -30,7 +30,7 @@ PanelCaptiveOptions potentialOnly(const MeshOptions& mesh) {
   PanelCaptiveOptions o;
   o.mesh = mesh;
   o.friction = o.hullCrossFlow = o.appendageCrossFlow = o.hullViscousLift = o.appendageBoundaryLayer =
-      o.tailInHullWake = o.viscousSectionLift = false;
+      o.tailInHullWake = o.viscousSectionLift = o.dAlembert = false;
   return o;
 }
 
@@ -390,6 +390,52 @@ TEST(Captive, RingWingAndStrutsKeepDAlembert) {
       if (p.name == "ring_wing_1") ring = p.drag;
     EXPECT_GT(ring, 0.02 * R.total);
   }
+}
+
+// The junction-drag switch reaches the straight tow's axial force: with it off, X rises by the
+// junctions' Hoerner drag that the resistance breakdown lists, and nothing else moves.
+TEST(Captive, JunctionDragSwitchMovesOnlyTheAxialForce) {
+  const Vehicle v = suboffPreset("AFF-8");
+  PanelCaptiveOptions on;
+  on.mesh = MeshOptions::forPanelCount(v, 1500);
+  PanelCaptiveOptions off = on;
+  off.junctionDrag = false;
+  CaptiveCondition drift{CaptiveTest::Drift, 3.0};
+  drift.drift = 4.0 * M_PI / 180;
+  const auto a = makePanelCaptiveSolver(v, on, kRef)->run(drift), b = makePanelCaptiveSolver(v, off, kRef)->run(drift);
+  const auto R = resistance(v, buildMesh(v, on.mesh), 3.0, kRef.rho, kRef.nu);
+  double junctions = 0;
+  for (const auto& p : R.parts)
+    if (p.name.ends_with(" root")) junctions += p.drag;
+  EXPECT_GT(junctions, 0.05 * R.total);
+  // The drag acts along the body axis on the axial flow (R(U) u/U, as the friction).
+  EXPECT_NEAR(b.loads[0] - a.loads[0], junctions * std::cos(4.0 * M_PI / 180), 1e-6 * junctions);
+  for (int k = 1; k < 6; ++k) EXPECT_EQ(a.loads[k], b.loads[k]) << k;
+}
+
+// d'Alembert's balance: with the axial flow's pressure residue taken out, a straight tow's axial
+// force is the resistance (friction, form and junction drag) and the induced drag alone; the residue
+// the pressure integral leaves at 1,500 panels is more than 1 % of the resistance, and a drift run
+// loses the same residue scaled with u² = U² cos²β.
+TEST(Captive, DAlembertTakesThePressureResidueOutOfTheAxialForce) {
+  const Vehicle v = suboffPreset("AFF-8");
+  PanelCaptiveOptions on;
+  on.mesh = MeshOptions::forPanelCount(v, 1500);
+  PanelCaptiveOptions off = on;
+  off.dAlembert = false;
+  auto a = makePanelCaptiveSolver(v, on, kRef), b = makePanelCaptiveSolver(v, off, kRef);
+  const CaptiveCondition tow{CaptiveTest::Straight, 3.0};
+  const double R = resistance(v, buildMesh(v, on.mesh), 3.0, kRef.rho, kRef.nu).total;
+  const auto ta = a->run(tow), tb = b->run(tow);
+  EXPECT_NEAR(ta.loads[0], -R, 1e-3 * R);  // the undeflected hull's induced drag: under 0.1 %
+  const double residue = tb.loads[0] - ta.loads[0];
+  std::printf("AFF-8, %d panels: pressure residue %.3f N against a resistance of %.1f N\n", ta.panels, residue, R);
+  EXPECT_GT(std::abs(residue), 0.01 * R);
+  CaptiveCondition drift{CaptiveTest::Drift, 3.0};
+  drift.drift = 6.0 * M_PI / 180;
+  const auto da = a->run(drift), db = b->run(drift);
+  EXPECT_NEAR(db.loads[0] - da.loads[0], residue * std::pow(std::cos(drift.drift), 2), 1e-9 * R);
+  for (int k = 1; k < 6; ++k) EXPECT_EQ(da.loads[k], db.loads[k]) << k;
 }
 
 // K′p as a test kind of the embedded matrix: its eight steady-roll runs (p′ = ±0.02 … ±0.2) fitted with

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "manta/common/units.hpp"
@@ -22,10 +23,44 @@ TEST(Viscous, FrictionLines) {
   EXPECT_NEAR(schoenherr(1e5), 0.0071794, 1e-7);
   EXPECT_NEAR(hoernerBodyFormFactor(1 / 8.575), 1.0708, 1e-4);
   EXPECT_NEAR(hoernerSectionFormFactor(0.2), 1.496, 1e-12);
+  // Hoerner (1965) ch. 8 eq. 12: ΔD/(q t²) = 0.75 t/c − 0.0003/(t/c)²; 0.1425 at t/c = 0.2, and 0
+  // below the root of the bracket, (0.0004)^(1/3) = 0.0737.
+  EXPECT_NEAR(hoernerJunctionDragArea(0.2, 0.05), 0.1425 * 0.05 * 0.05, 1e-15);
+  EXPECT_NEAR(hoernerJunctionDragArea(0.1, 0.01), (0.075 - 0.03) * 1e-4, 1e-15);
+  EXPECT_EQ(hoernerJunctionDragArea(0.07, 0.01), 0.0);
+  EXPECT_THROW(hoernerJunctionDragArea(0.0, 0.01), std::invalid_argument);
+}
+
+// The junctions the resistance counts: every appendage's root on the hull and a strut's tip on
+// the ring wing, each with Hoerner's drag of the section there, and none with the switch off.
+TEST(Viscous, JunctionDragOfEachRootAndOfTheStrutsOnTheRing) {
+  const Vehicle v = suboffPreset("Roddy-1");
+  const auto mesh = buildMesh(v, MeshOptions::forPanelCount(v, 2000));
+  const double U = 3.0, rho = 998.13, nu = 1.0e-6, q = 0.5 * rho * U * U;
+  const auto with = resistance(v, mesh, U, rho, nu), without = resistance(v, mesh, U, rho, nu, {.junctionDrag = false});
+  std::map<std::string, double> junctions;
+  for (const auto& p : with.parts)
+    if (p.wettedArea == 0) junctions[p.name] = p.drag;
+  ASSERT_EQ(junctions.size(), 5u + 8u);  // sail + 4 fins at their roots; 4 struts at both ends
+  for (const auto& p : without.parts) EXPECT_GT(p.wettedArea, 0) << p.name;
+  for (const char* ring : {"ring_wing_1 root", "ring_wing_1 tip"}) EXPECT_EQ(junctions.count(ring), 0u);
+  // The upper rudder's root: the chord where its mid-chord point meets the hull, 20 % thick.
+  const Wing& rudder = v.wings[1];
+  ASSERT_EQ(rudder.name, "upper_rudder");
+  const double c = rudder.chordAt(exposedRootRadius(rudder, *v.hull));
+  EXPECT_NEAR(c, 0.2153, 5e-4);  // Groves' c(y) at the hull
+  EXPECT_NEAR(junctions.at("upper_rudder root"), q * 0.1425 * std::pow(0.2 * c, 2), 1e-9);
+  // A strut (NACA 0012, chord 0.25 ft) carries the same drag at both ends.
+  EXPECT_NEAR(junctions.at("strut_1 tip"), q * hoernerJunctionDragArea(0.12, 0.12 * 0.25 * 0.3048), 1e-9);
+  EXPECT_NEAR(junctions.at("strut_1 root"), junctions.at("strut_1 tip"), 1e-12);
+  double sum = 0;
+  for (const auto& [name, d] : junctions) sum += d;
+  EXPECT_NEAR(with.total - without.total, sum, 1e-9);
 }
 
 // SUBOFF AFF-8 resistance against Liu & Huang (1998) Table 14: the correlation (no tuning)
-// follows the measured curve; the comparison at each speed is printed and kept within 15 %.
+// with the appendages' junction drag follows the measured curve within 5 % at each speed (printed);
+// without the junctions it is 4–11 % low.
 TEST(Viscous, SuboffAff8ResistanceFollowsLiuAndHuang) {
   const Vehicle v = suboffPreset("AFF-8");
   const auto mesh = buildMesh(v, MeshOptions::forPanelCount(v, 4000));
@@ -43,7 +78,7 @@ TEST(Viscous, SuboffAff8ResistanceFollowsLiuAndHuang) {
     const double U = std::stod(c[0]), R = std::stod(c[1]);
     const auto r = resistance(v, mesh, U, rho, nu);
     std::printf("U = %.3f m/s: manta %.1f N, Liu & Huang %.1f N (%+.1f %%)\n", U, r.total, R, 100 * (r.total / R - 1));
-    EXPECT_TRUE(manta::test::relNear(r.total, R, 0.15));
+    EXPECT_TRUE(manta::test::relNear(r.total, R, 0.05));
     ++rows;
   }
   EXPECT_EQ(rows, 6);

@@ -45,6 +45,7 @@ TEST(Campaign, EverySettingOfTheEmbeddedSolverChangesTheKey) {
       {"deflection", [](O& o) { o.deflection = cfd::DeflectionModel::Geometry; }},
       {"wake", [](O& o) { o.wake = cfd::WakeModel::OnsetFlow; }},
       {"friction", [](O& o) { o.friction = false; }},
+      {"junctionDrag", [](O& o) { o.junctionDrag = false; }},
       {"hullCrossFlow", [](O& o) { o.hullCrossFlow = false; }},
       {"appendageCrossFlow", [](O& o) { o.appendageCrossFlow = false; }},
       {"hullViscousLift", [](O& o) { o.hullViscousLift = false; }},
@@ -53,6 +54,7 @@ TEST(Campaign, EverySettingOfTheEmbeddedSolverChangesTheKey) {
       {"tailInHullWake", [](O& o) { o.tailInHullWake = false; }},
       {"viscousSectionLift", [](O& o) { o.viscousSectionLift = false; }},
       {"deflectionDrag", [](O& o) { o.deflectionDrag = false; }},
+      {"dAlembert", [](O& o) { o.dAlembert = false; }},
       {"tailVortex", [](O& o) { o.tailVortex = false; }},
   };
   const cfd::CaptiveReference ref{998.13, 1.0e-6, 4.261, 2.013};

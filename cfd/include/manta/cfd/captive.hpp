@@ -94,8 +94,11 @@ struct PanelCaptiveOptions {
   DeflectionModel deflection = DeflectionModel::Linearised;
   WakeModel wake = WakeModel::BodyAxis;  ///< where the trailing-edge wakes go (panel_method.hpp)
   bool friction = true;                  ///< skin friction and form drag (ITTC-1957, Hoerner form factors)
-  bool hullCrossFlow = true;             ///< hull viscous cross-flow strips (Hoerner C_dc, Allen & Perkins η)
-  bool appendageCrossFlow = true;        ///< nonlinear appendage normal force (cross-flow concept, plate C_Dc)
+  /// With friction: the appendages' junction interference drag (Hoerner 1965, viscous.hpp,
+  /// hoernerJunctionDragArea) in the axial force.
+  bool junctionDrag = true;
+  bool hullCrossFlow = true;       ///< hull viscous cross-flow strips (Hoerner C_dc, Allen & Perkins η)
+  bool appendageCrossFlow = true;  ///< nonlinear appendage normal force (cross-flow concept, plate C_Dc)
   /// Viscous hull lift: the separated afterbody develops no slender-body cross force aft of
   /// Hopkins' (1951) station ξ0 (viscous.hpp, hullViscousLiftLoads).
   bool hullViscousLift = true;
@@ -139,6 +142,10 @@ struct PanelCaptiveOptions {
   /// leading-edge suction of the deflected section, which gives X′δδ nearly twice the re-meshed
   /// geometry's; false keeps the pressure integral on the turned normals.
   bool deflectionDrag = true;
+  /// d'Alembert's balance in the axial force: the undeflected axial flow's pressure integral is
+  /// replaced by its Trefftz-plane induced drag in every run (the discretisation's residue, −3.5e-5
+  /// in X′ at 4,000 panels on AFF-8, scaled with u²); false keeps the residue.
+  bool dAlembert = true;
   void validate() const { mesh.validate(); }
   /// Calls visit(name, value) for every field that changes a result (the mesh's too): the
   /// campaign key of the database is built from it, so a field added above must be listed here
@@ -148,25 +155,27 @@ struct PanelCaptiveOptions {
     mesh.forEachSetting(visit);
     visit("deflection", enumName(kDeflectionModelNames, deflection));
     visit("wake", enumName(kWakeModelNames, wake));
-    visit("friction", friction), visit("hull_crossflow", hullCrossFlow);
+    visit("friction", friction), visit("junction_drag", junctionDrag), visit("hull_crossflow", hullCrossFlow);
     visit("appendage_crossflow", appendageCrossFlow), visit("hull_lift", hullViscousLift);
     visit("hopkins_crossflow", hopkinsCrossFlow), visit("appendage_bl", appendageBoundaryLayer);
     visit("tail_wake", tailInHullWake), visit("tail_vortex", tailVortex);
     visit("section_lift", viscousSectionLift);
-    visit("ring_lift", ringLift), visit("deflection_drag", deflectionDrag);
+    visit("ring_lift", ringLift), visit("deflection_drag", deflectionDrag), visit("dalembert", dAlembert);
   }
 };
 
 /// The corrections of the embedded solver by name, as the command line switches them off
 /// (--without friction,tail-wake,…) and Python names them: each the switch it clears. All are
-/// viscous corrections but "ring-lift", the ring wings' Kutta condition (ringLift), and
-/// "deflection-drag", the linearised deflection's axial force from the Trefftz plane.
+/// viscous corrections but "ring-lift", the ring wings' Kutta condition (ringLift),
+/// "deflection-drag", the linearised deflection's axial force from the Trefftz plane, and
+/// "dalembert", the axial flow's pressure-drag residue taken out.
 struct ViscousCorrection {
   std::string_view name;
   void (*switchOff)(PanelCaptiveOptions&);
 };
 inline constexpr ViscousCorrection kViscousCorrections[] = {
     {"friction", [](PanelCaptiveOptions& o) { o.friction = false; }},
+    {"junction-drag", [](PanelCaptiveOptions& o) { o.junctionDrag = false; }},
     {"hull-crossflow", [](PanelCaptiveOptions& o) { o.hullCrossFlow = false; }},
     {"appendage-crossflow", [](PanelCaptiveOptions& o) { o.appendageCrossFlow = false; }},
     {"hull-lift", [](PanelCaptiveOptions& o) { o.hullViscousLift = false; }},
@@ -176,7 +185,8 @@ inline constexpr ViscousCorrection kViscousCorrections[] = {
     {"tail-vortex", [](PanelCaptiveOptions& o) { o.tailVortex = false; }},
     {"section-lift", [](PanelCaptiveOptions& o) { o.viscousSectionLift = false; }},
     {"ring-lift", [](PanelCaptiveOptions& o) { o.ringLift = false; }},
-    {"deflection-drag", [](PanelCaptiveOptions& o) { o.deflectionDrag = false; }}};
+    {"deflection-drag", [](PanelCaptiveOptions& o) { o.deflectionDrag = false; }},
+    {"dalembert", [](PanelCaptiveOptions& o) { o.dAlembert = false; }}};
 /// Switches the named corrections off; throws std::invalid_argument for an unknown name.
 void switchOffCorrections(PanelCaptiveOptions& options, const std::vector<std::string>& names);
 

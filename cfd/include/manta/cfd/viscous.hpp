@@ -23,9 +23,24 @@ double hoernerSectionFormFactor(double thicknessOverChord);
 
 enum class FrictionLine { Ittc1957, Schoenherr };
 
+/// Hoerner (1965, Fluid-Dynamic Drag, ch. 8, eq. 12 and fig. 23, p. 8-10) interference drag of a
+/// streamlined section meeting a wall at zero lift, where the two boundary layers merge and the
+/// section's pressure rise thickens them: ΔD/(q t²) = 0.75 t/c − 0.0003/(t/c)², t the section's
+/// thickness at the junction [m]. Returns the drag area ΔD/q [m²]; it is floored at 0 below
+/// t/c ≈ 0.074, where the correlation (made on t/c ≈ 0.10–0.57) would give a thrust.
+double hoernerJunctionDragArea(double thicknessOverChord, double thickness);
+
+struct ResistanceOptions {
+  FrictionLine line = FrictionLine::Ittc1957;
+  /// Each appendage's junctions (its root on the hull, a strut's tip on a ring wing) carry
+  /// Hoerner's interference drag (hoernerJunctionDragArea) on the section at the junction.
+  bool junctionDrag = true;
+};
+
 /// Resistance of a vehicle at speed U: each wetted part's frictional drag ½ρU² S C_F(Re) (1 + k),
 /// with Re on the hull length for the hull, on the mean chord for an appendage and on the section chord
-/// for a ring wing.
+/// for a ring wing, and (ResistanceOptions::junctionDrag) each junction's interference drag as a part
+/// of its own, named "<appendage> root" or "<appendage> tip", with no wetted area.
 struct ResistanceBreakdown {
   struct Part {
     std::string name;
@@ -35,7 +50,7 @@ struct ResistanceBreakdown {
   double total = 0;  ///< [N]
 };
 ResistanceBreakdown resistance(const Vehicle& vehicle, const SurfaceMesh& mesh, double U, double rho, double nu,
-                               FrictionLine line = FrictionLine::Ittc1957);
+                               const ResistanceOptions& options = {});
 
 /// Allen & Perkins (1951, NACA Rep. 1048) finite-length factor η of the cross-flow drag of a
 /// body of revolution, linear between η = 0.62 at L/D = 6 and 0.66 at L/D = 10 (the curve as
