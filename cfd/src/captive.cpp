@@ -119,26 +119,38 @@ class PanelCaptiveSolver final : public CaptiveSolver {
         }
       }
     }
-    // Linearised deflection: X from the Trefftz plane (PanelCaptiveOptions::deflectionDrag). The
-    // induced drag of a surface in the hull's boundary layer falls with the square of its lift
-    // there (strip theory scales the pressure, not the wake), so the increment is scaled by the
-    // square of the ratio of the deflection's lateral force with and without that scale.
-    if (linearised && deflected && options_.deflectionDrag) {
+    if (linearised && deflected) {
       const auto plain = entry.solver->steadyMotion(V, Omega, origin, nullptr, kappa);
-      const auto turned = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, scale);
-      const auto untouched = entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin, nullptr, scale);
-      double lift = 1;
+      // Linearised deflection in the hull's boundary layer: the layer scales the deflected surfaces'
+      // pressure, and the lift a deflected surface carries over onto the hull, a fixed proportion of
+      // its own in slender-body theory (k_B(W)/k_W(B), Pitts, Nielsen & Kaattari 1957), falls with
+      // it: the hull's part of the deflection's loads is scaled by the fraction of their lateral
+      // deflection load the surfaces keep in the layer.
+      double kept = 1;
       if (scale) {
-        // A plain vector, not `auto`: the difference of two temporaries is an Eigen expression that
-        // would refer to them after this statement.
-        const Eigen::Matrix<double, 6, 1> full = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc) -
-                                                 entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin);
-        const double unscaled = full.segment<2>(1).norm();
-        if (unscaled > 0) lift = (turned - untouched).segment<2>(1).norm() / unscaled;
+        const auto& onHull = hullPanels(entry);
+        const Eigen::Matrix<double, 6, 1> hull =
+            entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, &onHull) -
+            entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin, nullptr, &onHull);
+        const Eigen::Matrix<double, 6, 1> layer =
+            entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, scale) -
+            entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin, nullptr, scale) - hull;
+        const Eigen::Matrix<double, 6, 1> free = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc) -
+                                                 entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin) - hull;
+        const double unscaled = free.segment<2>(1).norm();
+        if (unscaled > 0) kept = layer.segment<2>(1).norm() / unscaled;
+        r.loads -= (1 - kept) * hull;
       }
-      const double induced = entry.solver->trefftz(flow, c.speed, ref_.rho).inducedDrag -
-                             entry.solver->trefftz(plain, c.speed, ref_.rho).inducedDrag;
-      r.loads[0] += untouched[0] - turned[0] - lift * lift * induced;
+      // X from the Trefftz plane (PanelCaptiveOptions::deflectionDrag). The induced drag of a surface
+      // in the hull's boundary layer falls with the square of its lift there (strip theory scales the
+      // pressure, not the wake), so the increment is scaled by the square of the kept fraction.
+      if (options_.deflectionDrag) {
+        const auto turned = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, scale);
+        const auto untouched = entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin, nullptr, scale);
+        const double induced = entry.solver->trefftz(flow, c.speed, ref_.rho).inducedDrag -
+                               entry.solver->trefftz(plain, c.speed, ref_.rho).inducedDrag;
+        r.loads[0] += untouched[0] - turned[0] - kept * kept * induced;
+      }
     }
     // Viscous corrections: skin friction and form drag. Friction is tangential to a slender
     // body, so it acts along the body axis, on the axial flow (R(U) u/U); the lateral viscous
@@ -182,6 +194,7 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     std::map<double, std::vector<double>> boundaryLayerScale;  ///< per speed: per solver panel
     std::optional<std::vector<double>> wakeWeights;            ///< per panel, on fins aft of ξ0
     std::optional<std::vector<double>> circulationScale;       ///< per trailing edge of the mesh
+    std::optional<std::vector<double>> hullPanels;             ///< per panel: 1 on the hull, 0 elsewhere
   };
   // The appendages' cross-flow elements at a run's deflections, built once per deflection state.
   const std::vector<CrossFlowElement>& crossFlowElements(const CaptiveCondition& c) {
@@ -329,6 +342,18 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     }
     return e.boundaryLayerScale.emplace(U, std::move(scale)).first->second;
   }
+  // Per solver panel, 1 on the hull and 0 on every appendage and ring wing (a pressure weight).
+  const std::vector<double>& hullPanels(Entry& e) const {
+    if (e.hullPanels) return *e.hullPanels;
+    std::set<std::string> appendages;
+    for (const auto& w : e.vehicle.wings) appendages.insert({w.name, w.name + "_tip"});
+    for (const auto& r : e.vehicle.rings) appendages.insert(r.name);
+    const auto names = partNames(*e.solver);
+    std::vector<double> mask(names.size());
+    for (std::size_t i = 0; i < names.size(); ++i) mask[i] = appendages.count(*names[i]) ? 0.0 : 1.0;
+    e.hullPanels = std::move(mask);
+    return *e.hullPanels;
+  }
   static Vehicle deflect(Vehicle v, double dr, double ds, double db) {
     for (auto& w : v.wings) w.setCommands(dr, ds, db);
     return v;
@@ -357,7 +382,7 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     const auto key = std::make_tuple(dr, ds, db);
     auto it = cache_.find(key);
     if (it != cache_.end()) return it->second;
-    Entry e{deflect(vehicle_, dr, ds, db), nullptr, {}, std::nullopt, std::nullopt};
+    Entry e{deflect(vehicle_, dr, ds, db), nullptr, {}, std::nullopt, std::nullopt, std::nullopt};
     MeshOptions mesh = options_.mesh;
     mesh.ringKutta = options_.ringLift;
     e.solver = std::make_unique<PanelSolver>(buildMesh(e.vehicle, mesh), options_.wake);

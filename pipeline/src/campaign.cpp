@@ -29,7 +29,7 @@ struct KeyWriter {
 
 std::string campaignSettings(const cfd::PanelCaptiveOptions& options, const cfd::CaptiveReference& reference) {
   KeyWriter w;
-  w.key = "panel; ";
+  w.key = fmt::format("panel r{}; ", cfd::kPanelModelRevision);
   options.forEachSetting(w);
   w.key += "; ";
   reference.forEachSetting(w);

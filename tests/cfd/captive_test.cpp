@@ -438,6 +438,56 @@ TEST(Captive, DAlembertTakesThePressureResidueOutOfTheAxialForce) {
   for (int k = 1; k < 6; ++k) EXPECT_EQ(da.loads[k], db.loads[k]) << k;
 }
 
+// The boundary layer and a deflected rudder's carry-over: slender-body theory carries over onto the hull a
+// fixed proportion of a fin's lift, so with the layer on, the rudder's whole side force (fins and hull)
+// falls by the fraction the fins alone keep in the layer. That fraction is computed here from the
+// geometrically deflected mesh (2°, potential flow) with the 1/7-power layer's (u/U)² on the fins'
+// panels: 0.848 on AFF-3, and the linearised rudder's whole side force keeps 0.865 (the two deflection
+// models' pressure distributions differ slightly). Before, the hull kept its potential-flow
+// carry-over and the side force kept 0.910.
+TEST(Captive, BoundaryLayerScalesTheRuddersCarryOverWithItsLift) {
+  const Vehicle v = suboffPreset("AFF-3");
+  const MeshOptions mesh = MeshOptions::forPanelCount(v, 2500);
+  const double U = 3.0, delta = 2 * manta::kRadPerDeg;
+  // The fins' share of the side force, scaled by the layer or not, for rudder δ (geometry).
+  auto finsSideForce = [&](double rudder, bool layer) {
+    Vehicle d = v;
+    for (auto& w : d.wings) w.setCommands(rudder, 0, 0);
+    const SurfaceMesh m = buildMesh(d, mesh);
+    PanelSolver solver(m);
+    const HullProfile& hull = *d.hull;
+    std::vector<double> weight(solver.panelCount(), 0.0);
+    for (int i = 0; i < solver.panelCount(); ++i) {
+      const int k = solver.meshPanel(i);
+      for (const auto& part : m.parts)
+        if (k >= part.firstPanel && k < part.firstPanel + part.panelCount && part.name != "hull") {
+          const Eigen::Vector3d x = m.centroid(k);
+          const double s = std::clamp(-x.x(), 0.0, hull.length());
+          weight[i] = layer ? boundaryLayerDynamicPressureRatio(std::hypot(x.y(), x.z()) - hull.radius(s),
+                                                                hullBoundaryLayerThickness(hull, s, U, kRef.nu))
+                            : 1.0;
+        }
+    }
+    const Eigen::Vector3d V(U, 0, 0), origin(-kRef.originAftOfNose, 0, 0);
+    const auto flow = solver.steadyMotion(V, Eigen::Vector3d::Zero(), origin);
+    return solver.motionLoads(flow, V, Eigen::Vector3d::Zero(), kRef.rho, origin, nullptr, &weight)[1];
+  };
+  const double kept =
+      (finsSideForce(delta, true) - finsSideForce(0, true)) / (finsSideForce(delta, false) - finsSideForce(0, false));
+  PanelCaptiveOptions off = potentialOnly(mesh);
+  PanelCaptiveOptions on = off;
+  on.appendageBoundaryLayer = true;
+  CaptiveCondition rudder{CaptiveTest::Rudder, U}, tow{CaptiveTest::Straight, U};
+  rudder.rudder = delta;
+  auto a = makePanelCaptiveSolver(v, on, kRef), b = makePanelCaptiveSolver(v, off, kRef);
+  const double whole =
+      (a->run(rudder).loads[1] - a->run(tow).loads[1]) / (b->run(rudder).loads[1] - b->run(tow).loads[1]);
+  std::printf("AFF-3 rudder in the boundary layer: the fins keep %.4f, the whole side force %.4f\n", kept, whole);
+  EXPECT_GT(kept, 0.8);
+  EXPECT_LT(kept, 0.95);
+  EXPECT_NEAR(whole, kept, 0.03);
+}
+
 // K′p as a test kind of the embedded matrix: its eight steady-roll runs (p′ = ±0.02 … ±0.2) fitted with
 // K′p p′ + K′p|p| p′|p′| give the centred difference of the ±0.02 runs within 1 % (the slope at p′ → 0),
 // and the nonlinear part is damping too (the fins' cross-flow drag opposes the rotation).

@@ -1,5 +1,6 @@
 // The pipeline library: campaign keys that tell every result-changing setting apart (the
 // command line's and the others), and run() as a function with its summary and messages.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -64,6 +65,8 @@ TEST(Campaign, EverySettingOfTheEmbeddedSolverChangesTheKey) {
     v.change(o);
     EXPECT_TRUE(keys.insert(campaignSettings(o, ref)).second) << v.what << " does not change the key";
   }
+  // The model's revision is in the key, so runs of an earlier model are not served.
+  EXPECT_NE(campaignSettings(O{}, ref).find(fmt::format("panel r{};", cfd::kPanelModelRevision)), std::string::npos);
   // Every switch of --without is one of them.
   for (const auto& c : cfd::kViscousCorrections) {
     O o;

@@ -164,6 +164,12 @@ struct PanelCaptiveOptions {
   }
 };
 
+/// Revision of the embedded solver's model, raised with every change that moves its results (a
+/// correction added or reworked): the campaign key carries it, so a database never serves runs
+/// made by an earlier model under the same settings. 2: the rudders' and planes' carry-over onto
+/// the hull scaled with their lift in the boundary layer.
+inline constexpr int kPanelModelRevision = 2;
+
 /// The corrections of the embedded solver by name, as the command line switches them off
 /// (--without friction,tail-wake,…) and Python names them: each the switch it clears. All are
 /// viscous corrections but "ring-lift", the ring wings' Kutta condition (ringLift),
