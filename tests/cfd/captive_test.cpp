@@ -392,14 +392,23 @@ TEST(Captive, RingWingAndStrutsKeepDAlembert) {
   }
 }
 
-// The junction-drag switch reaches the straight tow's axial force: with it off, X rises by the
-// junctions' Hoerner drag that the resistance breakdown lists, and nothing else moves.
+namespace {
+// The default solver on `panels` panels of `v`, and the same with one switch cleared.
+std::pair<PanelCaptiveOptions, PanelCaptiveOptions> withAndWithout(const Vehicle& v, int panels,
+                                                                   bool PanelCaptiveOptions::*field) {
+  PanelCaptiveOptions on;
+  on.mesh = MeshOptions::forPanelCount(v, panels);
+  PanelCaptiveOptions off = on;
+  off.*field = false;
+  return {on, off};
+}
+}  // namespace
+
+// The junction-drag switch reaches a drift run's axial force: with it off, X rises by the junctions'
+// Hoerner drag that the resistance breakdown lists (on the axial flow, cos β), and nothing else moves.
 TEST(Captive, JunctionDragSwitchMovesOnlyTheAxialForce) {
   const Vehicle v = suboffPreset("AFF-8");
-  PanelCaptiveOptions on;
-  on.mesh = MeshOptions::forPanelCount(v, 1500);
-  PanelCaptiveOptions off = on;
-  off.junctionDrag = false;
+  const auto [on, off] = withAndWithout(v, 1500, &PanelCaptiveOptions::junctionDrag);
   CaptiveCondition drift{CaptiveTest::Drift, 3.0};
   drift.drift = 4.0 * M_PI / 180;
   const auto a = makePanelCaptiveSolver(v, on, kRef)->run(drift), b = makePanelCaptiveSolver(v, off, kRef)->run(drift);
@@ -419,10 +428,7 @@ TEST(Captive, JunctionDragSwitchMovesOnlyTheAxialForce) {
 // loses the same residue scaled with u² = U² cos²β.
 TEST(Captive, DAlembertTakesThePressureResidueOutOfTheAxialForce) {
   const Vehicle v = suboffPreset("AFF-8");
-  PanelCaptiveOptions on;
-  on.mesh = MeshOptions::forPanelCount(v, 1500);
-  PanelCaptiveOptions off = on;
-  off.dAlembert = false;
+  const auto [on, off] = withAndWithout(v, 1500, &PanelCaptiveOptions::dAlembert);
   auto a = makePanelCaptiveSolver(v, on, kRef), b = makePanelCaptiveSolver(v, off, kRef);
   const CaptiveCondition tow{CaptiveTest::Straight, 3.0};
   const double R = resistance(v, buildMesh(v, on.mesh), 3.0, kRef.rho, kRef.nu).total;
