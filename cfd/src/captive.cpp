@@ -68,7 +68,10 @@ class PanelCaptiveSolver final : public CaptiveSolver {
     const std::vector<double>* scale = options_.appendageBoundaryLayer ? &boundaryLayerScale(entry, c.speed) : nullptr;
     const std::vector<double>* kappa = options_.viscousSectionLift ? &circulationScale(entry) : nullptr;
     const auto flow = entry.solver->steadyMotion(V, Omega, origin, bc, kappa);
-    r.loads = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, scale);
+    // The potential-flow loads (kept apart: the linearised deflection's corrections below use them).
+    const Eigen::Matrix<double, 6, 1> potential =
+        entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, scale);
+    r.loads = potential;
     // d'Alembert: the undeflected axial flow's exact axial force is its induced drag (Trefftz
     // plane), and what the pressure integral gives beyond it is the discretisation's residue
     // (and the boundary-layer scale's, which breaks the closed-surface balance); that residue,
@@ -120,7 +123,9 @@ class PanelCaptiveSolver final : public CaptiveSolver {
       }
     }
     if (linearised && deflected) {
+      // The same motion undeflected, and its loads with the same pressure scale.
       const auto plain = entry.solver->steadyMotion(V, Omega, origin, nullptr, kappa);
+      const auto untouched = entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin, nullptr, scale);
       // Linearised deflection in the hull's boundary layer: the layer scales the deflected surfaces'
       // pressure, and the lift a deflected surface carries over onto the hull, a fixed proportion of
       // its own in slender-body theory (k_B(W)/k_W(B), Pitts, Nielsen & Kaattari 1957), falls with
@@ -132,9 +137,7 @@ class PanelCaptiveSolver final : public CaptiveSolver {
         const Eigen::Matrix<double, 6, 1> hull =
             entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, &onHull) -
             entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin, nullptr, &onHull);
-        const Eigen::Matrix<double, 6, 1> layer =
-            entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, scale) -
-            entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin, nullptr, scale) - hull;
+        const Eigen::Matrix<double, 6, 1> layer = potential - untouched - hull;
         const Eigen::Matrix<double, 6, 1> free = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc) -
                                                  entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin) - hull;
         const double unscaled = free.segment<2>(1).norm();
@@ -145,11 +148,9 @@ class PanelCaptiveSolver final : public CaptiveSolver {
       // in the hull's boundary layer falls with the square of its lift there (strip theory scales the
       // pressure, not the wake), so the increment is scaled by the square of the kept fraction.
       if (options_.deflectionDrag) {
-        const auto turned = entry.solver->motionLoads(flow, V, Omega, ref_.rho, origin, bc, scale);
-        const auto untouched = entry.solver->motionLoads(plain, V, Omega, ref_.rho, origin, nullptr, scale);
         const double induced = entry.solver->trefftz(flow, c.speed, ref_.rho).inducedDrag -
                                entry.solver->trefftz(plain, c.speed, ref_.rho).inducedDrag;
-        r.loads[0] += untouched[0] - turned[0] - kept * kept * induced;
+        r.loads[0] += untouched[0] - potential[0] - kept * kept * induced;
       }
     }
     // Viscous corrections: skin friction and form drag. Friction is tangential to a slender
